@@ -1,0 +1,8 @@
+# Algorithm libraries (plain C++ and Eigen: no DDS, no clocks, no file I/O)
+add_subdirectory(math)
+add_subdirectory(washout)
+# add_subdirectory(platform)  (motion platform issue)
+# Support libraries (configuration files, CSV, scenarios)
+add_subdirectory(cli)
+add_subdirectory(config)
+add_subdirectory(offline)

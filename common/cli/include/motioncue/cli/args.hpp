@@ -1,0 +1,52 @@
+// Command-line options, declared once per executable: parsing, --help and --version come from
+// the declaration. Errors are thrown as UsageError with a message for the user.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace motioncue::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  Args(std::string program, std::string summary);
+
+  // An option taking a value ("--rate HZ") or a flag ("--list-scenarios").
+  Args& option(const std::string& name, const std::string& metavar, const std::string& help,
+               std::optional<std::string> default_value = std::nullopt);
+  Args& flag(const std::string& name, const std::string& help);
+  // Words after the options (subcommands and their arguments), allowed when declared.
+  Args& positionals(const std::string& metavar, const std::string& help);
+
+  // Returns false when --help or --version was printed (exit 0). Throws UsageError.
+  bool parse(int argc, char** argv);
+
+  bool has(const std::string& name) const;
+  std::string get(const std::string& name) const;  // value or default; UsageError if neither
+  double get_double(const std::string& name) const;
+  long get_int(const std::string& name, long lo, long hi) const;
+  const std::vector<std::string>& rest() const { return rest_; }
+  std::string help() const;
+
+ private:
+  struct Opt {
+    std::string metavar, help;
+    std::optional<std::string> def;
+    bool is_flag;
+  };
+  std::string program_, summary_, pos_metavar_, pos_help_;
+  std::vector<std::string> order_;
+  std::map<std::string, Opt> opts_;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> rest_;
+};
+
+}  // namespace motioncue::cli

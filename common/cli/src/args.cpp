@@ -1,0 +1,121 @@
+#include "motioncue/cli/args.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+#include "motioncue/cli/version.hpp"
+
+namespace motioncue::cli {
+
+Args::Args(std::string program, std::string summary)
+    : program_(std::move(program)), summary_(std::move(summary)) {
+  flag("--help", "show this help and exit");
+  flag("--version", "show the version and exit");
+}
+
+Args& Args::option(const std::string& name, const std::string& metavar, const std::string& help,
+                   std::optional<std::string> default_value) {
+  order_.push_back(name);
+  opts_[name] = {metavar, help, std::move(default_value), false};
+  return *this;
+}
+
+Args& Args::flag(const std::string& name, const std::string& help) {
+  order_.push_back(name);
+  opts_[name] = {"", help, std::nullopt, true};
+  return *this;
+}
+
+Args& Args::positionals(const std::string& metavar, const std::string& help) {
+  pos_metavar_ = metavar;
+  pos_help_ = help;
+  return *this;
+}
+
+bool Args::parse(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) != 0 || !rest_.empty()) {
+      if (pos_metavar_.empty()) throw UsageError("unexpected argument '" + a + "'");
+      rest_.push_back(a);
+      continue;
+    }
+    std::string value;
+    bool inline_value = false;
+    if (const auto eq = a.find('='); eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      inline_value = true;
+    }
+    const auto it = opts_.find(a);
+    if (it == opts_.end()) throw UsageError("unknown option '" + a + "' (see --help)");
+    if (it->second.is_flag) {
+      if (inline_value) throw UsageError(a + " takes no value");
+      values_[a] = "1";
+    } else {
+      if (!inline_value) {
+        if (i + 1 >= argc) throw UsageError(a + " needs a value " + it->second.metavar);
+        value = argv[++i];
+      }
+      values_[a] = value;
+    }
+  }
+  if (has("--help")) {
+    std::cout << help();
+    return false;
+  }
+  if (has("--version")) {
+    std::cout << program_ << " " << kVersion << "\n";
+    return false;
+  }
+  return true;
+}
+
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string Args::get(const std::string& name) const {
+  if (const auto v = values_.find(name); v != values_.end()) return v->second;
+  const auto o = opts_.find(name);
+  if (o != opts_.end() && o->second.def) return *o->second.def;
+  throw UsageError("missing " + name + (o != opts_.end() ? " " + o->second.metavar : ""));
+}
+
+double Args::get_double(const std::string& name) const {
+  const std::string s = get(name);
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
+    throw UsageError(name + ": '" + s + "' is not a finite number");
+  return v;
+}
+
+long Args::get_int(const std::string& name, long lo, long hi) const {
+  const std::string s = get(name);
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
+    throw UsageError(name + ": '" + s + "' is not a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return v;
+}
+
+std::string Args::help() const {
+  std::string h = "usage: " + program_ + " [options]" +
+                  (pos_metavar_.empty() ? "" : " " + pos_metavar_) + "\n" + summary_ + "\n\n";
+  if (!pos_help_.empty()) h += pos_help_ + "\n\n";
+  h += "options:\n";
+  for (const auto& n : order_) {
+    const Opt& o = opts_.at(n);
+    std::string left = "  " + n + (o.is_flag ? "" : " " + o.metavar);
+    if (left.size() < 28) left.resize(28, ' ');
+    else left += "  ";
+    h += left + o.help + (o.def ? " (default " + *o.def + ")" : "") + "\n";
+  }
+  return h;
+}
+
+}  // namespace motioncue::cli

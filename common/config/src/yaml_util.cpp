@@ -1,0 +1,79 @@
+#include "motioncue/config/yaml_util.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace motioncue::config {
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+YamlDoc YamlDoc::load_file(const std::string& path) { return parse(read_text_file(path), path); }
+
+YamlDoc YamlDoc::parse(const std::string& text, const std::string& source) {
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsMap()) throw ConfigError(source + ":1: the file must be a YAML mapping");
+    return YamlDoc(root, source);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+}
+
+void YamlDoc::fail(const YAML::Node& at, const std::string& field, const std::string& message) const {
+  const int line = at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 1;
+  throw ConfigError(source_ + ":" + std::to_string(line) + ": " + field + ": " + message);
+}
+
+int YamlDoc::line_of(const YAML::Node& parent, const std::string& key) const {
+  for (auto it = parent.begin(); it != parent.end(); ++it)
+    if (it->first.Scalar() == key) return it->first.Mark().line + 1;
+  return parent.Mark().line + 1;
+}
+
+YAML::Node YamlDoc::map(const YAML::Node& parent, const std::string& key,
+                        const std::string& field) const {
+  const YAML::Node n = parent[key];
+  if (!n) fail(parent, field, "missing section");
+  if (!n.IsMap()) fail(n, field, "must be a mapping of keys to values");
+  return n;
+}
+
+double YamlDoc::number(const YAML::Node& parent, const std::string& key,
+                       const std::string& field) const {
+  const YAML::Node n = parent[key];
+  if (!n) fail(parent, field, "missing key");
+  if (!n.IsScalar()) fail(n, field, "must be a number");
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(n, field, "'" + n.Scalar() + "' is not a number");
+  }
+  if (!std::isfinite(v)) fail(n, field, "'" + n.Scalar() + "' is not a finite number");
+  return v;
+}
+
+std::string YamlDoc::text(const YAML::Node& parent, const std::string& key,
+                          const std::string& field) const {
+  const YAML::Node n = parent[key];
+  if (!n) fail(parent, field, "missing key");
+  if (!n.IsScalar()) fail(n, field, "must be a single value");
+  return n.Scalar();
+}
+
+void YamlDoc::reject_unknown(const YAML::Node& node, const std::set<std::string>& allowed,
+                             const std::string& prefix) const {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (!allowed.count(k)) fail(it->first, prefix + k, "unknown key");
+  }
+}
+
+}  // namespace motioncue::config

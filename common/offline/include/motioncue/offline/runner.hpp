@@ -1,0 +1,30 @@
+// The whole motion chain in one process, no DDS: track in, one output row per step. The same
+// blocks as the services (washout, and the actuator transformation when a geometry is given).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motioncue/offline/track.hpp"
+#include "motioncue/washout/params.hpp"
+
+namespace motioncue::offline {
+
+struct RunSummary {
+  std::uint64_t steps = 0;
+  std::uint64_t rejected = 0;   // steps the washout refused (non-finite input)
+  Vec3 max_abs_S = Vec3::Zero();     // m
+  Vec3 max_abs_beta = Vec3::Zero();  // rad
+  std::uint64_t limited_steps = 0;   // steps where soft or hard limiting acted
+};
+
+// Output columns, in order, for a run with or without actuator lengths.
+std::vector<std::string> output_columns(bool with_actuators);
+
+// Runs the washout over `track` and writes `out_path`. Throws std::runtime_error on I/O errors.
+RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
+                       const std::string& out_path, const Vec3& pilot_head = Vec3::Zero());
+
+}  // namespace motioncue::offline

@@ -1,0 +1,46 @@
+#include "motioncue/offline/runner.hpp"
+
+#include "motioncue/offline/csv.hpp"
+#include "motioncue/washout/washout_filter.hpp"
+
+namespace motioncue::offline {
+
+std::vector<std::string> output_columns(bool with_actuators) {
+  std::vector<std::string> c{"t",  "fx",   "fy",    "fz",  "p",   "q",   "r",   "sx",  "sy",
+                             "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx",  "wy",
+                             "wz"};
+  for (const char* pair : {"x", "y", "z"})
+    for (int i = 1; i <= 4; ++i) c.push_back(std::string("P_") + pair + std::to_string(i));
+  if (with_actuators) {
+    for (int i = 1; i <= 6; ++i) c.push_back("l" + std::to_string(i));
+    c.push_back("limited");
+  }
+  return c;
+}
+
+RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
+                       const std::string& out_path, const Vec3& pilot_head) {
+  washout::WashoutFilter filter(params, pilot_head);
+  CsvWriter csv(out_path);
+  csv.header(output_columns(false));
+  RunSummary sum;
+  for (const AircraftSample& s : track.samples) {
+    if (!filter.step({s.f, s.w}, track.dt)) ++sum.rejected;
+    const washout::WashoutOutput& o = filter.output();
+    ++sum.steps;
+    sum.max_abs_S = sum.max_abs_S.cwiseMax(o.S.cwiseAbs());
+    sum.max_abs_beta = sum.max_abs_beta.cwiseMax(o.beta.cwiseAbs());
+    csv.value(s.t);
+    for (int i = 0; i < 3; ++i) csv.value(s.f[i]);
+    for (int i = 0; i < 3; ++i) csv.value(s.w[i]);
+    for (const Vec3* v : {&o.S, &o.beta, &o.f_p, &o.w_S})
+      for (int i = 0; i < 3; ++i) csv.value((*v)[i]);
+    for (const auto& P : o.P)
+      for (double p : P) csv.value(p);
+    csv.end_row();
+  }
+  csv.close();
+  return sum;
+}
+
+}  // namespace motioncue::offline

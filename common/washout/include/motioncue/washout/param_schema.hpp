@@ -1,0 +1,69 @@
+// The single declaration of every washout parameter: name, paper symbol, unit, bounds and the
+// rate limit for live changes. YAML loading and storing, validation, the console's listing and
+// the supervisory rate limiter are all driven by this table.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "motioncue/washout/params.hpp"
+
+namespace motioncue::washout {
+
+struct ParamSpec {
+  std::string name;         // full name, "group.key", e.g. "sway_roll.G1"
+  std::string group;        // YAML section: surge_pitch, sway_roll, heave_yaw
+  std::string key;          // YAML key inside the section
+  std::string symbol;       // the paper's symbol, e.g. "G_y1"
+  std::string unit;         // unit of the value as written in files and on the console
+  double to_si;             // SI value = file value * to_si
+  double min, max;          // bounds, file units
+  double rate_limit;        // file units per second, eq. (5)
+  std::string description;  // one line for the console and the docs
+  std::size_t pair;         // channel pair index
+  double ChannelParams::*field = nullptr;  // scalar member, or
+  std::array<double, 10> ChannelParams::*array10 = nullptr;
+  std::array<double, 4> ChannelParams::*array4 = nullptr;
+  std::size_t index = 0;  // element of the array member
+
+  double& ref(WashoutParams& p) const;
+  double get(const WashoutParams& p) const;  // SI
+};
+
+class ParamSchema {
+ public:
+  static const ParamSchema& instance();
+
+  const std::vector<ParamSpec>& specs() const { return specs_; }
+  std::size_t size() const { return specs_.size(); }
+  const ParamSpec* find(std::string_view name) const;
+  const ParamSpec* find(std::string_view group, std::string_view key) const;
+  static const std::vector<std::string>& groups();
+
+  // Values in SI units, in schema order, and back.
+  std::vector<double> flatten(const WashoutParams& p) const;
+  void unflatten(const std::vector<double>& values, WashoutParams& p) const;
+
+ private:
+  ParamSchema();
+  std::vector<ParamSpec> specs_;
+};
+
+std::string_view cost_order_name(CostOrder o);  // "2", "4", "6", "PL"
+std::optional<CostOrder> parse_cost_order(std::string_view s);
+
+// One problem with a parameter set: the parameter's full name and what is wrong.
+struct ParamIssue {
+  std::string name;
+  std::string message;
+};
+
+// Checks a whole set: every value finite and inside its bounds, and the relations between
+// parameters, including discrete stability of every filter at loop step dt (semi-implicit
+// Euler) over the whole band the adaptive P2, P3 may reach. Empty when the set is valid.
+std::vector<ParamIssue> validate(const WashoutParams& p, double dt);
+
+}  // namespace motioncue::washout

@@ -1,0 +1,83 @@
+// The hybrid classical/adaptive washout filter (Nahon, Reid and Kirdeikis), all six degrees of
+// freedom, as settled in shared/design/ALGORITHM.md. One call of step() is one pass at a fixed
+// step dt: scale and limit, transform to the inertial frame, filter three channel pairs
+// (surge/pitch, sway/roll, heave/yaw), adapt P by steepest descent on the cost (3)-(4), and
+// form the outputs including the specific force at the pilot's head.
+//
+// Cost: O(1), no allocation; three sin/cos pairs per pass. set_params() is a plain copy.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "motioncue/math/frames.hpp"
+#include "motioncue/washout/params.hpp"
+
+namespace motioncue::washout {
+
+struct WashoutInput {
+  Vec3 f_AA = Vec3(0, 0, -kGravity);  // m/s^2: body specific force at the cockpit reference point
+  Vec3 w_AA = Vec3::Zero();           // rad/s: body rates p, q, r
+};
+
+// Integration states of one channel pair (translation axis c, its rotation axis).
+struct ChannelState {
+  double xi = 0;                  // heave pre-filter integrator (heave only)
+  double S = 0, Sd = 0, Sdd = 0;  // m, m/s, m/s^2: inertial position of the SRP on this axis
+  double bH = 0, bHd = 0;         // rad, rad/s: rotational high-pass output
+  double chi = 0;                 // rad s: integral of bH (second-order yaw high-pass)
+  double bL = 0, bLd = 0;         // rad, rad/s: tilt low-pass (surge/pitch, sway/roll)
+  double bT = 0, bTd = 0;         // rad, rad/s: tilt after the tilt-rate limit
+  std::array<double, 3> sig{}, sigd{}, sigdd{};  // dS/dP_i and its rates, i = 1..3
+  double eta = 0, etad = 0, zeta = 0;            // d(bH)/dP4, its rate, its integral
+  std::array<double, 4> d{};                     // P - P0: the adaptation, zero when G = 0
+  std::array<double, 4> P{};                     // adaptive parameters in use
+  std::array<double, 4> dJdP{};                  // gradient of J at the last pass
+  double J = 0;                                  // cost at the last pass
+};
+
+struct WashoutOutput {
+  Vec3 S = Vec3::Zero(), S_dot = Vec3::Zero(), S_ddot = Vec3::Zero();  // inertial, m, m/s, m/s^2
+  Vec3 beta = Vec3::Zero(), beta_dot = Vec3::Zero();  // simulator Euler angles, rad, rad/s
+  Vec3 w_S = Vec3::Zero(), w_S_dot = Vec3::Zero();    // simulator body rates, rad/s, rad/s^2
+  Vec3 f_p = Vec3(0, 0, -kGravity);  // m/s^2: specific force at the pilot's head, S axes
+  Vec3 a_c = Vec3::Zero();           // m/s^2: inertial acceleration input to the filters
+  Vec3 beta_c_dot = Vec3::Zero();    // rad/s: Euler-rate input to the rotational filters
+  std::array<std::array<double, 4>, kNumPairs> P{};  // adaptive parameters (x, y, z pairs)
+  Vec3 J = Vec3::Zero();                             // cost of each pair
+};
+
+class WashoutFilter {
+ public:
+  // pilot_head: the pilot's head from the SRP, simulator axes, m.
+  explicit WashoutFilter(const WashoutParams& params, const Vec3& pilot_head = Vec3::Zero());
+
+  // Takes effect from the next pass; states and the adaptation P - P0 are kept, so a change of
+  // a reference P0 carries P along. Callers ramp values through eq. (5) (ParamRateLimiter).
+  void set_params(const WashoutParams& params);
+  const WashoutParams& params() const { return params_; }
+  void set_pilot_head(const Vec3& r_p) { r_p_ = r_p; }
+
+  // One pass. Returns false, and changes nothing, if an input or dt is not finite or dt <= 0.
+  bool step(const WashoutInput& in, double dt);
+
+  const WashoutOutput& output() const { return out_; }
+  const ChannelState& channel(Pair p) const { return ch_[static_cast<std::size_t>(p)]; }
+  std::uint64_t rejected_steps() const { return rejected_; }
+
+  // Back to neutral at rest, P = P0.
+  void reset();
+
+ private:
+  void step_channel(std::size_t c, const Vec3& f1, double dt);
+  void adapt(std::size_t c, double dt);
+  void form_outputs(double dt);
+
+  WashoutParams params_;
+  Vec3 r_p_;
+  std::array<ChannelState, kNumPairs> ch_{};
+  WashoutOutput out_;
+  std::uint64_t rejected_ = 0;
+};
+
+}  // namespace motioncue::washout

@@ -1,0 +1,170 @@
+#include "motioncue/washout/washout_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "motioncue/washout/cost.hpp"
+
+namespace motioncue::washout {
+
+namespace {
+
+constexpr std::size_t kX = 0, kY = 1, kZ = 2;
+
+bool finite(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+}  // namespace
+
+WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head)
+    : params_(params), r_p_(pilot_head) {
+  reset();
+}
+
+void WashoutFilter::reset() {
+  ch_ = {};
+  out_ = WashoutOutput{};
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    ch_[c].P = params_.ch[c].P0;
+    out_.P[c] = ch_[c].P;
+  }
+}
+
+void WashoutFilter::set_params(const WashoutParams& params) { params_ = params; }
+
+bool WashoutFilter::step(const WashoutInput& in, double dt) {
+  if (!finite(in.f_AA) || !finite(in.w_AA) || !std::isfinite(dt) || !(dt > 0)) {
+    ++rejected_;
+    return false;
+  }
+
+  // 1. Scale and limit the increment over level flight, not the whole vector, so no
+  //    (1 - K) g stands in the heave channel.
+  Vec3 f1, w1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const ChannelParams& tp = params_.ch[a];
+    const double rest = a == kZ ? -kGravity : 0.0;
+    f1[a] = rest + clamp_abs(tp.K_t * (in.f_AA[a] - rest), tp.f_limit);
+  }
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    const std::size_t r = kRotationAxisOfPair[c];
+    w1[r] = clamp_abs(params_.ch[c].K_r * in.w_AA[r], params_.ch[c].w_limit);
+  }
+
+  // 2. To the inertial frame with the attitude of the previous pass: a_c = L_IS f_1 + g_I
+  //    (1a generalised), beta_c_dot = T_S omega_1 (1b generalised).
+  const EulerTrig trig(out_.beta);
+  out_.a_c = rotation_is(trig) * f1 + Vec3(0, 0, kGravity);
+  out_.beta_c_dot = euler_rates_from_body_rates(trig, w1);
+
+  // 3-5. Channel pairs, then adaptation with the states of this pass.
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    step_channel(c, f1, dt);
+    adapt(c, dt);
+  }
+  form_outputs(dt);
+  return true;
+}
+
+void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
+  const ChannelParams& k = params_.ch[c];
+  ChannelState& s = ch_[c];
+  const std::size_t r = kRotationAxisOfPair[c];
+  const auto& P = s.P;  // from the previous pass (step 5)
+
+  // Translational high-pass (2a). Heave first passes a fixed first-order high-pass.
+  double u = out_.a_c[c];
+  if (c == kZ) {
+    u = out_.a_c[kZ] - k.Kzb * s.xi;  // h = a_c^z - K_zb xi
+    s.xi += dt * u;                   // xi_dot = h
+  }
+  // Sensitivity forcing [u, -S, -S_dot] uses the same (old) states as S_ddot below, so the
+  // sensitivities are the exact derivatives of this discrete scheme with P held constant.
+  const double forcing[3] = {u, -s.S, -s.Sd};
+  s.Sdd = P[0] * u - P[1] * s.S - P[2] * s.Sd;  // (2a)
+  s.Sd += dt * s.Sdd;                           // ABC: rate first,
+  s.S += dt * s.Sd;                             // then position with the new rate
+  for (std::size_t i = 0; i < 3; ++i) {
+    s.sigdd[i] = forcing[i] - P[1] * s.sig[i] - P[2] * s.sigd[i];
+    s.sigd[i] += dt * s.sigdd[i];
+    s.sig[i] += dt * s.sigd[i];
+  }
+
+  // Rotational high-pass (2c); second order for yaw through K4 (zero for roll and pitch).
+  const double bcd = out_.beta_c_dot[r];
+  s.bHd = P[3] * bcd - k.K3 * s.bH - k.K4 * s.chi;  // (2c)
+  s.bH += dt * s.bHd;
+  s.chi += dt * s.bH;
+  s.etad = bcd - k.K3 * s.eta - k.K4 * s.zeta;  // d/dP4 of (2c)
+  s.eta += dt * s.etad;
+  s.zeta += dt * s.eta;
+
+  // Tilt coordination (2b), fixed, with the tracking tilt-rate limit of eq. (5) (2d).
+  if (c != kZ) {
+    // Nose up for +x, roll left for +y: gravity then presses the pilot as acceleration would.
+    const double target = c == kX ? k.K1 * f1[kX] / kGravity : -k.K1 * f1[kY] / kGravity;
+    const double bLdd = target - k.K1 * s.bL - k.K2 * s.bLd;  // (2b)
+    s.bLd += dt * bLdd;
+    s.bL += dt * s.bLd;
+    s.bTd = rate_limit_step(s.bT, s.bL, k.tilt_rate_limit, dt);  // LIM in (2d)
+  }
+
+  out_.beta[r] = s.bT + s.bH;  // (2d)
+  out_.beta_dot[r] = s.bTd + s.bHd;
+}
+
+void WashoutFilter::adapt(std::size_t c, double dt) {
+  const ChannelParams& k = params_.ch[c];
+  ChannelState& s = ch_[c];
+  const std::size_t r = kRotationAxisOfPair[c];
+  const CostOrder N = params_.cost_order;
+
+  // Errors of the pair from the states of this pass (ALGORITHM.md step 4).
+  std::array<double, 10> e;
+  e[0] = out_.a_c[c] - s.Sdd;                    // a_ref - S_ddot
+  e[1] = out_.beta_c_dot[r] - out_.beta_dot[r];  // rate error
+  e[2] = s.Sd;
+  e[3] = s.S;
+  e[4] = out_.beta_dot[r];
+  e[5] = out_.beta[r];
+  for (std::size_t i = 0; i < 4; ++i) e[6 + i] = s.P[i] - k.P0[i];
+
+  std::array<double, 10> cp;  // W_k c'(e_k)
+  double J = 0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    J += k.W[i] * cost_value(N, e[i]);  // (3)
+    cp[i] = k.W[i] * cost_slope(N, e[i]);
+  }
+  s.J = J;
+  for (std::size_t i = 0; i < 3; ++i)
+    s.dJdP[i] = -cp[0] * s.sigdd[i] + cp[2] * s.sigd[i] + cp[3] * s.sig[i] + cp[6 + i];
+  s.dJdP[3] = -cp[1] * s.etad + cp[4] * s.etad + cp[5] * s.eta + cp[9];
+
+  // Steepest descent (4) on the deviation from the reference, then the limiting blocks.
+  // With G_i = 0 nothing is added, so P_i = P_i0 holds bit for bit.
+  const double lo[4] = {0, k.band_lo * k.P0[1], k.band_lo * k.P0[2], 0};
+  const double hi[4] = {k.P0[0], k.band_hi * k.P0[1], k.band_hi * k.P0[2], k.P0[3]};
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (k.G[i] != 0) s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
+    s.P[i] = std::clamp(k.P0[i] + s.d[i], lo[i], hi[i]);
+    s.d[i] = s.P[i] - k.P0[i];
+  }
+  out_.P[c] = s.P;
+  out_.J[c] = J;
+}
+
+void WashoutFilter::form_outputs(double dt) {
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    out_.S[c] = ch_[c].S;
+    out_.S_dot[c] = ch_[c].Sd;
+    out_.S_ddot[c] = ch_[c].Sdd;
+  }
+  const EulerTrig trig(out_.beta);
+  const Vec3 w = body_rates_from_euler_rates(trig, out_.beta_dot);
+  out_.w_S_dot = (w - out_.w_S) / dt;  // backward difference: the filter has no beta_ddot
+  out_.w_S = w;
+  // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6).
+  out_.f_p = rotation_is(trig).transpose() * (out_.S_ddot - Vec3(0, 0, kGravity)) +
+             out_.w_S_dot.cross(r_p_) + w.cross(w.cross(r_p_));
+}
+
+}  // namespace motioncue::washout

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that motioncue's build, tests and tools need.
+# Run as root on a fresh Debian 12 (bookworm) machine. Idempotent.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config ninja-build
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools  # DDS middleware + IDL generator
+  libeigen3-dev libyaml-cpp-dev                            # linear algebra, configuration
+  libgtest-dev libgmock-dev googletest libbenchmark-dev    # tests and benchmarks
+  clang-format tmux procps                                 # formatting, console tests, ps
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "motioncue dependencies present: ${packages[*]}"

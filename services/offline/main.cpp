@@ -1,0 +1,94 @@
+// motioncue-offline: the whole motion chain in one process, no DDS, CSV in and out.
+// Order per step: read the aircraft sample, step the washout, write the row.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "motioncue/cli/args.hpp"
+#include "motioncue/config/config_error.hpp"
+#include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/offline/csv.hpp"
+#include "motioncue/offline/runner.hpp"
+#include "motioncue/offline/track.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr double kDefaultScenarioRate = 500.0;  // Hz
+
+int run(int argc, char** argv) {
+  cli::Args args("motioncue-offline",
+                 "Runs the hybrid washout over an aircraft motion track and writes one CSV row per "
+                 "step.");
+  args.option("--input", "FILE.csv", "aircraft motion: t,fx,fy,fz,p,q,r[,on_ground,touchdown,turbulence]")
+      .option("--scenario", "NAME", "a built-in idealised input instead of --input")
+      .option("--params", "FILE.yaml", "washout parameter set (configs/washout/*.yaml)")
+      .option("--rate", "HZ", "resample the input to this rate (default: the input's own; 500 for scenarios)")
+      .option("--output", "OUT.csv", "where to write the result")
+      .flag("--list-scenarios", "list the built-in scenarios and their formulas");
+  if (!args.parse(argc, argv)) return 0;
+
+  if (args.has("--list-scenarios")) {
+    for (const auto& s : offline::builtin_scenarios())
+      std::cout << s.name << "  (" << s.duration_s << " s)  " << s.formula << "\n";
+    return 0;
+  }
+  if (args.has("--input") == args.has("--scenario"))
+    throw cli::UsageError("give exactly one of --input FILE.csv or --scenario NAME");
+
+  offline::Track track;
+  std::string source;
+  if (args.has("--scenario")) {
+    source = args.get("--scenario");
+    const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
+    if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+    try {
+      track = offline::make_scenario(source, rate);
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(std::string(e.what()) + " (see --list-scenarios)");
+    }
+  } else {
+    source = args.get("--input");
+    track = offline::read_track_csv(source);
+    if (args.has("--rate")) {
+      const double rate = args.get_double("--rate");
+      if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+      track = offline::resample(track, rate);
+    }
+  }
+  const auto set = config::load_param_set(args.get("--params"), track.dt);
+  const std::string out = args.get("--output");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const offline::RunSummary sum = offline::run_offline(track, set.params, out);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::printf("motioncue-offline: %s with %s at %.6g Hz\n", source.c_str(),
+              set.configuration.c_str(), 1.0 / track.dt);
+  std::printf("  steps %llu (rejected %llu), %.3f s wall, %.0f steps/s\n",
+              static_cast<unsigned long long>(sum.steps),
+              static_cast<unsigned long long>(sum.rejected), secs,
+              static_cast<double>(sum.steps) / secs);
+  std::printf("  max |S|    x %.4f  y %.4f  z %.4f m\n", sum.max_abs_S[0], sum.max_abs_S[1],
+              sum.max_abs_S[2]);
+  std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
+              sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
+  std::printf("  output %s\n", out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const cli::UsageError& e) {
+    std::cerr << "motioncue-offline: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // configuration and input errors: file, line, field
+    std::cerr << "motioncue-offline: " << e.what() << "\n";
+    return 1;
+  }
+}
