@@ -22,10 +22,12 @@ int run(int argc, char** argv) {
   cli::Args args("motioncue-offline",
                  "Runs the hybrid washout over an aircraft motion track and writes one CSV row per "
                  "step.");
-  args.option("--input", "FILE.csv", "aircraft motion: t,fx,fy,fz,p,q,r[,on_ground,touchdown,turbulence]")
+  args.option("--input", "FILE.csv",
+              "aircraft motion: t,fx,fy,fz,p,q,r[,on_ground,touchdown,turbulence]")
       .option("--scenario", "NAME", "a built-in idealised input instead of --input")
       .option("--params", "FILE.yaml", "washout parameter set (configs/washout/*.yaml)")
-      .option("--rate", "HZ", "resample the input to this rate (default: the input's own; 500 for scenarios)")
+      .option("--rate", "HZ",
+              "resample the input to this rate (default: the input's own; 500 for scenarios)")
       .option("--output", "OUT.csv", "where to write the result")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
   if (!args.parse(argc, argv)) return 0;

@@ -73,7 +73,9 @@ bool Args::parse(int argc, char** argv) {
   return true;
 }
 
-bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+bool Args::has(const std::string& name) const {
+  return values_.count(name) > 0;
+}
 
 std::string Args::get(const std::string& name) const {
   if (const auto v = values_.find(name); v != values_.end()) return v->second;
@@ -111,8 +113,10 @@ std::string Args::help() const {
   for (const auto& n : order_) {
     const Opt& o = opts_.at(n);
     std::string left = "  " + n + (o.is_flag ? "" : " " + o.metavar);
-    if (left.size() < 28) left.resize(28, ' ');
-    else left += "  ";
+    if (left.size() < 28)
+      left.resize(28, ' ');
+    else
+      left += "  ";
     h += left + o.help + (o.def ? " (default " + *o.def + ")" : "") + "\n";
   }
   return h;

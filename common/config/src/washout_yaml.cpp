@@ -33,7 +33,8 @@ ParamSetFile parse_param_set(const std::string& text, const std::string& source,
   out.configuration = doc.text(root, "configuration", "configuration");
   const std::string order = doc.text(root, "cost_order", "cost_order");
   const auto parsed_order = washout::parse_cost_order(order);
-  if (!parsed_order) doc.fail(root["cost_order"], "cost_order", "'" + order + "' is not 2, 4, 6 or PL");
+  if (!parsed_order)
+    doc.fail(root["cost_order"], "cost_order", "'" + order + "' is not 2, 4, 6 or PL");
   out.params.cost_order = *parsed_order;
 
   std::map<std::string, YAML::Node> sections;

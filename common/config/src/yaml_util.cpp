@@ -14,7 +14,9 @@ std::string read_text_file(const std::string& path) {
   return ss.str();
 }
 
-YamlDoc YamlDoc::load_file(const std::string& path) { return parse(read_text_file(path), path); }
+YamlDoc YamlDoc::load_file(const std::string& path) {
+  return parse(read_text_file(path), path);
+}
 
 YamlDoc YamlDoc::parse(const std::string& text, const std::string& source) {
   try {
@@ -26,7 +28,8 @@ YamlDoc YamlDoc::parse(const std::string& text, const std::string& source) {
   }
 }
 
-void YamlDoc::fail(const YAML::Node& at, const std::string& field, const std::string& message) const {
+void YamlDoc::fail(const YAML::Node& at, const std::string& field,
+                   const std::string& message) const {
   const int line = at.IsDefined() && at.Mark().line >= 0 ? at.Mark().line + 1 : 1;
   throw ConfigError(source_ + ":" + std::to_string(line) + ": " + field + ": " + message);
 }

@@ -20,8 +20,10 @@ std::vector<std::string_view> split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    std::string_view field = line.substr(start, comma == std::string_view::npos ? comma : comma - start);
-    while (!field.empty() && (field.front() == ' ' || field.front() == '\t')) field.remove_prefix(1);
+    std::string_view field =
+        line.substr(start, comma == std::string_view::npos ? comma : comma - start);
+    while (!field.empty() && (field.front() == ' ' || field.front() == '\t'))
+      field.remove_prefix(1);
     while (!field.empty() && (field.back() == ' ' || field.back() == '\t')) field.remove_suffix(1);
     out.push_back(field);
     if (comma == std::string_view::npos) break;
@@ -56,16 +58,17 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
       for (std::size_t i = 0; i < 7; ++i)
         if (i >= fields.size() || fields[i] != kRequired[i])
           fail(source, line_no,
-               "header must start with t,fx,fy,fz,p,q,r (column " + std::to_string(i + 1) + " is '" +
-                   (i < fields.size() ? std::string(fields[i]) : std::string()) + "')");
+               "header must start with t,fx,fy,fz,p,q,r (column " + std::to_string(i + 1) +
+                   " is '" + (i < fields.size() ? std::string(fields[i]) : std::string()) + "')");
       for (std::size_t i = 0; i < 7; ++i) columns.push_back(static_cast<int>(i));
       for (std::size_t i = 7; i < fields.size(); ++i) {
         int col = -1;
         for (int k = 0; k < 3; ++k)
           if (fields[i] == kOptional[k]) col = kOnGround + k;
         if (col < 0)
-          fail(source, line_no, "unknown column '" + std::string(fields[i]) +
-                                    "' (optional columns: on_ground, touchdown, turbulence)");
+          fail(source, line_no,
+               "unknown column '" + std::string(fields[i]) +
+                   "' (optional columns: on_ground, touchdown, turbulence)");
         for (int c : columns)
           if (c == col) fail(source, line_no, "column '" + std::string(fields[i]) + "' repeated");
         columns.push_back(col);
@@ -75,24 +78,37 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
     }
 
     if (fields.size() != columns.size())
-      fail(source, line_no, "expected " + std::to_string(columns.size()) + " fields, found " +
-                                std::to_string(fields.size()));
+      fail(source, line_no,
+           "expected " + std::to_string(columns.size()) + " fields, found " +
+               std::to_string(fields.size()));
     AircraftSample s;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       double v = 0;
       const auto f = fields[i];
       const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
       if (res.ec != std::errc() || res.ptr != f.data() + f.size() || !std::isfinite(v))
-        fail(source, line_no, "column '" + std::string(i < 7 ? kRequired[i] : kOptional[columns[i] - kOnGround]) +
-                                  "': '" + std::string(f) + "' is not a finite number");
+        fail(source, line_no,
+             "column '" + std::string(i < 7 ? kRequired[i] : kOptional[columns[i] - kOnGround]) +
+                 "': '" + std::string(f) + "' is not a finite number");
       switch (columns[i]) {
-        case kT: s.t = v; break;
-        case kFx: case kFy: case kFz: s.f[columns[i] - kFx] = v; break;
-        case kP: case kQ: case kR: s.w[columns[i] - kP] = v; break;
+        case kT:
+          s.t = v;
+          break;
+        case kFx:
+        case kFy:
+        case kFz:
+          s.f[columns[i] - kFx] = v;
+          break;
+        case kP:
+        case kQ:
+        case kR:
+          s.w[columns[i] - kP] = v;
+          break;
         case kOnGround:
         case kTouchdown:
           if (v != 0 && v != 1)
-            fail(source, line_no, std::string(kOptional[columns[i] - kOnGround]) + " must be 0 or 1");
+            fail(source, line_no,
+                 std::string(kOptional[columns[i] - kOnGround]) + " must be 0 or 1");
           (columns[i] == kOnGround ? s.on_ground : s.touchdown) = v != 0;
           break;
         case kTurbulence:
@@ -107,8 +123,9 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
       if (track.samples.size() == 1) {
         first_dt = dt;
       } else if (std::abs(dt - first_dt) > 1e-6 * first_dt + 1e-9) {
-        fail(source, line_no, "time step " + std::to_string(dt) + " s differs from the first, " +
-                                  std::to_string(first_dt) + " s: the input must be uniformly sampled");
+        fail(source, line_no,
+             "time step " + std::to_string(dt) + " s differs from the first, " +
+                 std::to_string(first_dt) + " s: the input must be uniformly sampled");
       }
     }
     track.samples.push_back(s);
@@ -131,7 +148,8 @@ Track read_track_csv(const std::string& path) {
 
 CsvWriter::CsvWriter(const std::string& path) : path_(path), buf_(1 << 20) {
   file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
+  if (file_ == nullptr)
+    throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
 }
 
 CsvWriter::~CsvWriter() {

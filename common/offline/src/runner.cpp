@@ -6,9 +6,8 @@
 namespace motioncue::offline {
 
 std::vector<std::string> output_columns(bool with_actuators) {
-  std::vector<std::string> c{"t",  "fx",   "fy",    "fz",  "p",   "q",   "r",   "sx",  "sy",
-                             "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx",  "wy",
-                             "wz"};
+  std::vector<std::string> c{"t",    "fx",    "fy",  "fz",  "p",   "q",   "r",  "sx", "sy", "sz",
+                             "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx", "wy", "wz"};
   for (const char* pair : {"x", "y", "z"})
     for (int i = 1; i <= 4; ++i) c.push_back(std::string("P_") + pair + std::to_string(i));
   if (with_actuators) {

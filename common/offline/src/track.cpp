@@ -34,12 +34,12 @@ Track resample(const Track& in, double rate_hz) {
 
 namespace {
 
-constexpr double kPulseAccel = 2.0;                    // m/s^2
-constexpr double kRollAmplitude = 10.0 * kDegToRad;    // rad
-constexpr double kRollOmega = 2.0 * kPi / 4.0;         // rad/s (4 s period)
+constexpr double kPulseAccel = 2.0;                  // m/s^2
+constexpr double kRollAmplitude = 10.0 * kDegToRad;  // rad
+constexpr double kRollOmega = 2.0 * kPi / 4.0;       // rad/s (4 s period)
 constexpr double kRollCycles = 3.0;
-constexpr double kYawRate = 5.0 * kDegToRad;           // rad/s
-constexpr double kYawRampTime = 2.0;                   // s
+constexpr double kYawRate = 5.0 * kDegToRad;  // rad/s
+constexpr double kYawRampTime = 2.0;          // s
 
 // +A on [1, 3) s, -A on [3, 5) s, 0 elsewhere.
 double double_pulse(double t) {
@@ -94,7 +94,8 @@ Track make_scenario(const std::string& name, double rate_hz) {
   tr.dt = 1.0 / rate_hz;
   const auto n = static_cast<std::size_t>(std::llround(duration * rate_hz)) + 1;
   tr.samples.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) tr.samples.push_back(at(name, static_cast<double>(k) * tr.dt));
+  for (std::size_t k = 0; k < n; ++k)
+    tr.samples.push_back(at(name, static_cast<double>(k) * tr.dt));
   return tr;
 }
 

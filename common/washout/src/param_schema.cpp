@@ -10,8 +10,8 @@ namespace motioncue::washout {
 bool operator==(const ChannelParams& a, const ChannelParams& b) {
   return a.K_t == b.K_t && a.K_r == b.K_r && a.f_limit == b.f_limit && a.w_limit == b.w_limit &&
          a.P0 == b.P0 && a.G == b.G && a.W == b.W && a.K1 == b.K1 && a.K2 == b.K2 &&
-         a.tilt_rate_limit == b.tilt_rate_limit && a.K3 == b.K3 && a.K4 == b.K4 &&
-         a.Kzb == b.Kzb && a.band_lo == b.band_lo && a.band_hi == b.band_hi;
+         a.tilt_rate_limit == b.tilt_rate_limit && a.K3 == b.K3 && a.K4 == b.K4 && a.Kzb == b.Kzb &&
+         a.band_lo == b.band_lo && a.band_hi == b.band_hi;
 }
 
 bool operator==(const WashoutParams& a, const WashoutParams& b) {
@@ -50,8 +50,8 @@ ParamSchema::ParamSchema() {
   for (std::size_t c = 0; c < kNumPairs; ++c) {
     const std::string grp = groups()[c];
     const std::string sfx = kPairSuffix[c];
-    auto add = [&](std::string key, std::string symbol, std::string unit, double to_si,
-                   double lo, double hi, double rate, std::string desc) -> ParamSpec& {
+    auto add = [&](std::string key, std::string symbol, std::string unit, double to_si, double lo,
+                   double hi, double rate, std::string desc) -> ParamSpec& {
       ParamSpec s;
       s.name = grp + "." + key;
       s.group = grp;
@@ -75,7 +75,8 @@ ParamSchema::ParamSchema() {
         .field = &ChannelParams::K_t;
     add("K_A_r", std::string("K_A^") + kRotName[c], "-", 1, 0, 2, 0.1, "scale of the angular rate")
         .field = &ChannelParams::K_r;
-    add("f_limit_mps2", "LIM_f", "m/s^2", 1, 0, 20, 1, "limit of the scaled specific-force increment")
+    add("f_limit_mps2", "LIM_f", "m/s^2", 1, 0, 20, 1,
+        "limit of the scaled specific-force increment")
         .field = &ChannelParams::f_limit;
     add("w_limit_dps", "LIM_w", "deg/s", kDegToRad, 0, 120, 10, "limit of the scaled angular rate")
         .field = &ChannelParams::w_limit;
@@ -87,38 +88,38 @@ ParamSchema::ParamSchema() {
                              "reference translational 2 zeta w_n", "reference rotational gain"};
     for (std::size_t i = 0; i < 4; ++i) {
       const std::string n = std::to_string(i + 1);
-      add("P" + n + "0", "P_" + sfx + n + "0", p_unit[i], 1, i == 1 || i == 2 ? 0.01 : 0,
-          p_max[i], p_rate[i], p_desc[i])
+      add("P" + n + "0", "P_" + sfx + n + "0", p_unit[i], 1, i == 1 || i == 2 ? 0.01 : 0, p_max[i],
+          p_rate[i], p_desc[i])
           .array4 = &ChannelParams::P0;
       specs_.back().index = i;
     }
     for (std::size_t i = 0; i < 4; ++i) {
       const std::string n = std::to_string(i + 1);
-      add("G" + n, "G_" + sfx + n, "-", 1, 0, 1e5, 100, "steepest-descent slope of P" + n)
-          .array4 = &ChannelParams::G;
+      add("G" + n, "G_" + sfx + n, "-", 1, 0, 1e5, 100, "steepest-descent slope of P" + n).array4 =
+          &ChannelParams::G;
       specs_.back().index = i;
     }
     for (std::size_t k = 0; k < 10; ++k) {
       const std::string n = std::to_string(k);
-      add("W" + n, "W_" + sfx + n, "-", 1, 0, 1e5, 50, "cost weight of error e" + n)
-          .array10 = &ChannelParams::W;
+      add("W" + n, "W_" + sfx + n, "-", 1, 0, 1e5, 50, "cost weight of error e" + n).array10 =
+          &ChannelParams::W;
       specs_.back().index = k;
     }
     if (tilted) {
-      add("K1", "K_" + sfx + "1", "1/s^2", 1, 0.01, 400, 5, "tilt low-pass w_n^2")
-          .field = &ChannelParams::K1;
-      add("K2", "K_" + sfx + "2", "1/s", 1, 0.01, 100, 2, "tilt low-pass 2 zeta w_n")
-          .field = &ChannelParams::K2;
-      add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0, 10, 1, "tilt-rate limit")
-          .field = &ChannelParams::tilt_rate_limit;
+      add("K1", "K_" + sfx + "1", "1/s^2", 1, 0.01, 400, 5, "tilt low-pass w_n^2").field =
+          &ChannelParams::K1;
+      add("K2", "K_" + sfx + "2", "1/s", 1, 0.01, 100, 2, "tilt low-pass 2 zeta w_n").field =
+          &ChannelParams::K2;
+      add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0, 10, 1, "tilt-rate limit").field =
+          &ChannelParams::tilt_rate_limit;
     }
     add("K3", "K_" + sfx + "3", "1/s", 1, 0.001, 50, 0.2, "rotational high-pass break frequency")
         .field = &ChannelParams::K3;
     if (heave_yaw) {
-      add("K4", "K_z4", "1/s^2", 1, 0, 100, 0.2, "yaw high-pass w_n^2 (second order)")
-          .field = &ChannelParams::K4;
-      add("Kzb", "K_zb", "1/s", 1, 0.001, 50, 0.2, "heave pre-filter break frequency")
-          .field = &ChannelParams::Kzb;
+      add("K4", "K_z4", "1/s^2", 1, 0, 100, 0.2, "yaw high-pass w_n^2 (second order)").field =
+          &ChannelParams::K4;
+      add("Kzb", "K_zb", "1/s", 1, 0.001, 50, 0.2, "heave pre-filter break frequency").field =
+          &ChannelParams::Kzb;
     }
     add("P23_band_lo", "-", "-", 1, 0.01, 1, 0.5, "lowest P2, P3 as a fraction of reference")
         .field = &ChannelParams::band_lo;
@@ -157,10 +158,14 @@ void ParamSchema::unflatten(const std::vector<double>& values, WashoutParams& p)
 
 std::string_view cost_order_name(CostOrder o) {
   switch (o) {
-    case CostOrder::kTwo: return "2";
-    case CostOrder::kFour: return "4";
-    case CostOrder::kSix: return "6";
-    case CostOrder::kPiecewiseLinear: return "PL";
+    case CostOrder::kTwo:
+      return "2";
+    case CostOrder::kFour:
+      return "4";
+    case CostOrder::kSix:
+      return "6";
+    case CostOrder::kPiecewiseLinear:
+      return "PL";
   }
   return "?";
 }
@@ -206,8 +211,8 @@ std::vector<ParamIssue> validate(const WashoutParams& p, double dt) {
     if (!std::isfinite(v)) {
       issues.push_back({s.name, "is not a finite number"});
     } else if (v < s.min || v > s.max) {
-      issues.push_back({s.name, fmt(v) + " " + s.unit + " is outside [" + fmt(s.min) + ", " +
-                                    fmt(s.max) + "]"});
+      issues.push_back(
+          {s.name, fmt(v) + " " + s.unit + " is outside [" + fmt(s.min) + ", " + fmt(s.max) + "]"});
     }
   }
   if (!issues.empty()) return issues;  // relations are meaningless on out-of-range values
@@ -229,7 +234,8 @@ std::vector<ParamIssue> validate(const WashoutParams& p, double dt) {
     } else {
       if (auto m = first_order_unstable(ch.Kzb, dt); !m.empty())
         issues.push_back({g + "Kzb", "heave pre-filter " + m});
-      auto m = ch.K4 > 0 ? second_order_unstable(ch.K3, ch.K4, dt) : first_order_unstable(ch.K3, dt);
+      auto m =
+          ch.K4 > 0 ? second_order_unstable(ch.K3, ch.K4, dt) : first_order_unstable(ch.K3, dt);
       if (!m.empty()) issues.push_back({g + "K3", "yaw high-pass (K3, K4) " + m});
     }
   }

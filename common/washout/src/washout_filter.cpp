@@ -11,7 +11,9 @@ namespace {
 
 constexpr std::size_t kX = 0, kY = 1, kZ = 2;
 
-bool finite(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 
 }  // namespace
 
@@ -23,13 +25,16 @@ WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head
 void WashoutFilter::reset() {
   ch_ = {};
   out_ = WashoutOutput{};
+  trig_ = EulerTrig(out_.beta);
   for (std::size_t c = 0; c < kNumPairs; ++c) {
     ch_[c].P = params_.ch[c].P0;
     out_.P[c] = ch_[c].P;
   }
 }
 
-void WashoutFilter::set_params(const WashoutParams& params) { params_ = params; }
+void WashoutFilter::set_params(const WashoutParams& params) {
+  params_ = params;
+}
 
 bool WashoutFilter::step(const WashoutInput& in, double dt) {
   if (!finite(in.f_AA) || !finite(in.w_AA) || !std::isfinite(dt) || !(dt > 0)) {
@@ -52,9 +57,8 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
 
   // 2. To the inertial frame with the attitude of the previous pass: a_c = L_IS f_1 + g_I
   //    (1a generalised), beta_c_dot = T_S omega_1 (1b generalised).
-  const EulerTrig trig(out_.beta);
-  out_.a_c = rotation_is(trig) * f1 + Vec3(0, 0, kGravity);
-  out_.beta_c_dot = euler_rates_from_body_rates(trig, w1);
+  out_.a_c = rotation_is(trig_) * f1 + Vec3(0, 0, kGravity);
+  out_.beta_c_dot = euler_rates_from_body_rates(trig_, w1);
 
   // 3-5. Channel pairs, then adaptation with the states of this pass.
   for (std::size_t c = 0; c < kNumPairs; ++c) {
@@ -158,12 +162,12 @@ void WashoutFilter::form_outputs(double dt) {
     out_.S_dot[c] = ch_[c].Sd;
     out_.S_ddot[c] = ch_[c].Sdd;
   }
-  const EulerTrig trig(out_.beta);
-  const Vec3 w = body_rates_from_euler_rates(trig, out_.beta_dot);
+  trig_ = EulerTrig(out_.beta);
+  const Vec3 w = body_rates_from_euler_rates(trig_, out_.beta_dot);
   out_.w_S_dot = (w - out_.w_S) / dt;  // backward difference: the filter has no beta_ddot
   out_.w_S = w;
   // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6).
-  out_.f_p = rotation_is(trig).transpose() * (out_.S_ddot - Vec3(0, 0, kGravity)) +
+  out_.f_p = rotation_is(trig_).transpose() * (out_.S_ddot - Vec3(0, 0, kGravity)) +
              out_.w_S_dot.cross(r_p_) + w.cross(w.cross(r_p_));
 }
 

@@ -27,14 +27,16 @@ class YamlDoc {
   // A mapping node, or an error naming `field`.
   YAML::Node map(const YAML::Node& parent, const std::string& key, const std::string& field) const;
   double number(const YAML::Node& parent, const std::string& key, const std::string& field) const;
-  std::string text(const YAML::Node& parent, const std::string& key, const std::string& field) const;
+  std::string text(const YAML::Node& parent, const std::string& key,
+                   const std::string& field) const;
   // Keys of `node` that are not in `allowed`: an error at the first of them.
   void reject_unknown(const YAML::Node& node, const std::set<std::string>& allowed,
                       const std::string& prefix) const;
   int line_of(const YAML::Node& parent, const std::string& key) const;
 
  private:
-  YamlDoc(YAML::Node root, std::string source) : root_(std::move(root)), source_(std::move(source)) {}
+  YamlDoc(YAML::Node root, std::string source)
+      : root_(std::move(root)), source_(std::move(source)) {}
   YAML::Node root_;
   std::string source_;
 };

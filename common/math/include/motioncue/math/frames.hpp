@@ -43,14 +43,14 @@ inline Mat3 rotation_is(const EulerTrig& t) {
 inline Vec3 euler_rates_from_body_rates(const EulerTrig& t, const Vec3& w) {
   const double tth = t.sth / t.cth;
   return {w[0] + (w[1] * t.sphi + w[2] * t.cphi) * tth,  // (1b)
-          w[1] * t.cphi - w[2] * t.sphi,                  //
+          w[1] * t.cphi - w[2] * t.sphi,                 //
           (w[1] * t.sphi + w[2] * t.cphi) / t.cth};
 }
 
 // T_S^-1: Euler-angle rates to body rates.
 inline Vec3 body_rates_from_euler_rates(const EulerTrig& t, const Vec3& bd) {
-  return {bd[0] - bd[2] * t.sth,                       //
-          bd[1] * t.cphi + bd[2] * t.sphi * t.cth,     //
+  return {bd[0] - bd[2] * t.sth,                    //
+          bd[1] * t.cphi + bd[2] * t.sphi * t.cth,  //
           -bd[1] * t.sphi + bd[2] * t.cphi * t.cth};
 }
 
@@ -62,7 +62,7 @@ inline double clamp_abs(double v, double limit) {
 // rate; `out` is advanced in place. The output equals the input while the limit is not reached.
 inline double rate_limit_step(double& out, double in, double max_rate, double dt) {
   const double rate = clamp_abs((in - out) / dt, max_rate);  // (5a), (5b)
-  const double next = out + dt * rate;                        // (5c)
+  const double next = out + dt * rate;                       // (5c)
   // Land exactly on the input when within reach, so "still limiting" ends bit for bit.
   out = (std::abs(in - out) <= max_rate * dt) ? in : next;
   return rate;

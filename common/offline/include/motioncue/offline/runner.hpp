@@ -14,7 +14,7 @@ namespace motioncue::offline {
 
 struct RunSummary {
   std::uint64_t steps = 0;
-  std::uint64_t rejected = 0;   // steps the washout refused (non-finite input)
+  std::uint64_t rejected = 0;        // steps the washout refused (non-finite input)
   Vec3 max_abs_S = Vec3::Zero();     // m
   Vec3 max_abs_beta = Vec3::Zero();  // rad
   std::uint64_t limited_steps = 0;   // steps where soft or hard limiting acted

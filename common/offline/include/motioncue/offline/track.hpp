@@ -10,12 +10,12 @@
 namespace motioncue::offline {
 
 struct AircraftSample {
-  double t = 0;                        // s
-  Vec3 f = Vec3(0, 0, -kGravity);      // m/s^2: body specific force at the cockpit
-  Vec3 w = Vec3::Zero();               // rad/s: body rates p, q, r
+  double t = 0;                    // s
+  Vec3 f = Vec3(0, 0, -kGravity);  // m/s^2: body specific force at the cockpit
+  Vec3 w = Vec3::Zero();           // rad/s: body rates p, q, r
   bool on_ground = false;
   bool touchdown = false;
-  double turbulence = 0;               // turbulence level (0 none)
+  double turbulence = 0;  // turbulence level (0 none)
 };
 
 struct Track {

@@ -31,23 +31,30 @@ class PiecewiseLinearCost {
 
 inline double cost_value(CostOrder order, double e) {
   switch (order) {
-    case CostOrder::kTwo: return e * e / 2.0;
-    case CostOrder::kFour: return e * e * e * e / 8.0;
+    case CostOrder::kTwo:
+      return e * e / 2.0;
+    case CostOrder::kFour:
+      return e * e * e * e / 8.0;
     case CostOrder::kSix: {
       const double e2 = e * e;
       return e2 * e2 * e2 / 32.0;
     }
-    case CostOrder::kPiecewiseLinear: return PiecewiseLinearCost::instance().value(e);
+    case CostOrder::kPiecewiseLinear:
+      return PiecewiseLinearCost::instance().value(e);
   }
   return 0.0;
 }
 
 inline double cost_slope(CostOrder order, double e) {
   switch (order) {
-    case CostOrder::kTwo: return e;                          // 2 e / 2
-    case CostOrder::kFour: return e * e * e / 2.0;           // 4 e^3 / 8
-    case CostOrder::kSix: return 6.0 * e * e * e * e * e / 32.0;
-    case CostOrder::kPiecewiseLinear: return PiecewiseLinearCost::instance().slope(e);
+    case CostOrder::kTwo:
+      return e;  // 2 e / 2
+    case CostOrder::kFour:
+      return e * e * e / 2.0;  // 4 e^3 / 8
+    case CostOrder::kSix:
+      return 6.0 * e * e * e * e * e / 32.0;
+    case CostOrder::kPiecewiseLinear:
+      return PiecewiseLinearCost::instance().slope(e);
   }
   return 0.0;
 }

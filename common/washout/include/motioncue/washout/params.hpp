@@ -44,8 +44,12 @@ struct WashoutParams {
 };
 
 bool operator==(const ChannelParams& a, const ChannelParams& b);
-inline bool operator!=(const ChannelParams& a, const ChannelParams& b) { return !(a == b); }
+inline bool operator!=(const ChannelParams& a, const ChannelParams& b) {
+  return !(a == b);
+}
 bool operator==(const WashoutParams& a, const WashoutParams& b);
-inline bool operator!=(const WashoutParams& a, const WashoutParams& b) { return !(a == b); }
+inline bool operator!=(const WashoutParams& a, const WashoutParams& b) {
+  return !(a == b);
+}
 
 }  // namespace motioncue::washout

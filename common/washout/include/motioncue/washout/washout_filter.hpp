@@ -4,7 +4,8 @@
 // (surge/pitch, sway/roll, heave/yaw), adapt P by steepest descent on the cost (3)-(4), and
 // form the outputs including the specific force at the pilot's head.
 //
-// Cost: O(1), no allocation; three sin/cos pairs per pass. set_params() is a plain copy.
+// Cost: O(1), no allocation; three sin/cos pairs per pass (the attitude's, shared by the
+// outputs of one pass and the frame transformation of the next). set_params() is a plain copy.
 #pragma once
 
 #include <array>
@@ -77,6 +78,7 @@ class WashoutFilter {
   Vec3 r_p_;
   std::array<ChannelState, kNumPairs> ch_{};
   WashoutOutput out_;
+  EulerTrig trig_{Vec3::Zero()};  // of out_.beta: formed at the end of a pass, used by the next
   std::uint64_t rejected_ = 0;
 };
 

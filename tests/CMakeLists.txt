@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+add_library(motioncue_test_support INTERFACE)
+target_include_directories(motioncue_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/support")
+target_compile_definitions(motioncue_test_support INTERFACE
+  MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}"
+  MOTIONCUE_BIN_DIR="${CMAKE_BINARY_DIR}/services")
+target_link_libraries(motioncue_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+# motioncue_test(NAME LIBS... SOURCES...): one executable, every case its own ctest entry.
+function(motioncue_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} motioncue_test_support motioncue_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(behaviour)
+
+# Formatting is part of the suite: every C++ source must match .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND sh -c "git ls-files -co --exclude-standard '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
+           WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+endif()

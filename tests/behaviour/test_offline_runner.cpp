@@ -1,0 +1,115 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "config_files.hpp"
+#include "csv_table.hpp"
+#include "motioncue/offline/csv.hpp"
+#include "motioncue/offline/runner.hpp"
+#include "run_command.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kOffline = bin("offline/motioncue-offline");
+
+std::string header_of(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+TEST(OfflineRunner, ListsTheBuiltInScenarios) {
+  const auto r = run_command(kOffline + " --list-scenarios");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"long-double-pulse", "vert-double-pulse", "uncoordinated-roll", "yaw-ramp"})
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+}
+
+TEST(OfflineRunner, RunsAScenarioAndWritesEveryPromisedColumn) {
+  const std::string out = temp_path("scenario") + ".csv";
+  const auto r = run_command(kOffline + " --scenario long-double-pulse --params " +
+                             washout_config("AW4G") + " --rate 250 --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("steps 5001"), std::string::npos) << r.output;
+  std::string expected;
+  for (const auto& c : offline::output_columns(false))
+    expected += (expected.empty() ? "" : ",") + c;
+  EXPECT_EQ(header_of(out), expected);
+  EXPECT_NE(expected.find("fpx,fpy,fpz,wx,wy,wz,P_x1"), std::string::npos);
+  std::remove(out.c_str());
+}
+
+TEST(OfflineRunner, ReplaysACsvAndResamplesIt) {
+  const std::string in = temp_path("input") + ".csv", out = temp_path("replay") + ".csv";
+  {
+    std::ofstream f(in);
+    f << "t,fx,fy,fz,p,q,r,on_ground,touchdown,turbulence\n";
+    for (int k = 0; k <= 100; ++k)
+      f << k * 0.01 << "," << (k > 10 ? 1.0 : 0.0) << ",0,-9.80665,0,0,0,0,0,0\n";
+  }
+  const auto r = run_command(kOffline + " --input " + in + " --params " + washout_config("CW") +
+                             " --rate 500 --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("steps 501"), std::string::npos) << r.output;
+  const Table t = read_table(out);
+  ASSERT_EQ(t.rows, 501u);
+  EXPECT_NEAR(t["t"][1] - t["t"][0], 0.002, 1e-12);
+  EXPECT_NEAR(t["fx"][55], 1.0, 1e-12);  // t = 0.110 s: the first input row at 1
+  EXPECT_NEAR(t["fx"][51], 0.2, 1e-9);   // t = 0.102 s: interpolated between 0 (0.10) and 1 (0.11)
+  EXPECT_GT(t["sx"][500], 0.0);          // the base moved forward with the onset
+  EXPECT_GT(t["pitch"][500], 0.0);       // and started to tilt nose up
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+}
+
+TEST(OfflineRunner, BadInputsExitNonZeroNamingFileLineAndField) {
+  const std::string in = temp_path("bad") + ".csv", out = temp_path("never") + ".csv";
+  {
+    std::ofstream f(in);
+    f << "t,fx,fy,fz,p,q,r\n0,0,0,-9.8,0,0,0\n0.01,0,zero,-9.8,0,0,0\n";
+  }
+  auto r = run_command(kOffline + " --input " + in + " --params " + washout_config("CW") +
+                       " --output " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(in + ":3: column 'fy': 'zero' is not a finite number"), std::string::npos)
+      << r.output;
+  EXPECT_NE(::access(out.c_str(), F_OK), 0) << "no output may be written from bad input";
+
+  const std::string yaml = temp_path("bad") + ".yaml";
+  {
+    std::ofstream f(yaml);
+    std::ifstream src(washout_config("CW"));
+    std::string line;
+    while (std::getline(src, line)) f << (line == "  K2: 10" ? "  K2: -3" : line) << "\n";
+  }
+  r = run_command(kOffline + " --scenario yaw-ramp --params " + yaml + " --output " + out);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(yaml + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("surge_pitch.K2: -3 1/s is outside [0.01, 100]"), std::string::npos)
+      << r.output;
+
+  r = run_command(kOffline + " --scenario nosuch --params " + washout_config("CW") + " --output " +
+                  out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown scenario 'nosuch'"), std::string::npos);
+  r = run_command(kOffline + " --params " + washout_config("CW") + " --output " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_command(kOffline + " --bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown option '--bogus'"), std::string::npos);
+  std::remove(in.c_str());
+  std::remove(yaml.c_str());
+}
+
+TEST(OfflineRunner, HelpAndVersion) {
+  EXPECT_EQ(run_command(kOffline + " --help").exit_code, 0);
+  const auto v = run_command(kOffline + " --version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("motioncue-offline 0."), std::string::npos);
+}
+
+}  // namespace
+}  // namespace motioncue::test
