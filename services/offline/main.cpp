@@ -4,13 +4,16 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "motioncue/cli/args.hpp"
 #include "motioncue/config/config_error.hpp"
+#include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/runner.hpp"
 #include "motioncue/offline/track.hpp"
+#include "motioncue/platform/workspace.hpp"
 
 using namespace motioncue;
 
@@ -29,8 +32,26 @@ int run(int argc, char** argv) {
       .option("--rate", "HZ",
               "resample the input to this rate (default: the input's own; 500 for scenarios)")
       .option("--output", "OUT.csv", "where to write the result")
+      .option("--geometry", "FILE.yaml",
+              "motion-base geometry: adds actuator lengths l1..l6 and limited")
+      .flag("--workspace", "print the single-axis reach of --geometry and exit")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
   if (!args.parse(argc, argv)) return 0;
+
+  std::optional<platform::Geometry> geometry;
+  if (args.has("--geometry")) geometry = config::load_geometry(args.get("--geometry"));
+  if (args.has("--workspace")) {
+    if (!geometry) throw cli::UsageError("--workspace needs --geometry FILE.yaml");
+    const auto r = platform::workspace_reach(*geometry);
+    const char* names[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+    std::printf("single-axis reach of %s (from neutral):\n", geometry->name.c_str());
+    for (int a = 0; a < 6; ++a) {
+      const double k = a < 3 ? 1.0 : 1.0 / kDegToRad;
+      std::printf("  %-6s +%.3f / -%.3f %s\n", names[a], r[static_cast<std::size_t>(a)].plus * k,
+                  r[static_cast<std::size_t>(a)].minus * k, a < 3 ? "m" : "deg");
+    }
+    return 0;
+  }
 
   if (args.has("--list-scenarios")) {
     for (const auto& s : offline::builtin_scenarios())
@@ -64,7 +85,8 @@ int run(int argc, char** argv) {
   const std::string out = args.get("--output");
 
   const auto t0 = std::chrono::steady_clock::now();
-  const offline::RunSummary sum = offline::run_offline(track, set.params, out);
+  const offline::RunSummary sum =
+      offline::run_offline(track, set.params, out, geometry ? &*geometry : nullptr);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::printf("motioncue-offline: %s with %s at %.6g Hz\n", source.c_str(),
@@ -77,6 +99,10 @@ int run(int argc, char** argv) {
               sum.max_abs_S[2]);
   std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
               sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
+  if (geometry)
+    std::printf("  actuators: limiting acted in %llu steps, hard clips %llu\n",
+                static_cast<unsigned long long>(sum.limited_steps),
+                static_cast<unsigned long long>(sum.hard_clips));
   std::printf("  output %s\n", out.c_str());
   return 0;
 }

@@ -113,3 +113,56 @@ TEST(OfflineRunner, HelpAndVersion) {
 
 }  // namespace
 }  // namespace motioncue::test
+
+namespace motioncue::test {
+namespace {
+
+const std::string kGeometry = std::string(MOTIONCUE_CONFIG_DIR) + "/platform/default.yaml";
+
+TEST(OfflineRunnerGeometry, AddsActuatorLengthsAndLimitFlags) {
+  const std::string out = temp_path("geometry") + ".csv";
+  const auto r =
+      run_command(kOffline + " --scenario uncoordinated-roll --params " + washout_config("AW4G") +
+                  " --geometry " + kGeometry + " --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("hard clips 0"), std::string::npos) << r.output;
+  const Table t = read_table(out);
+  for (int i = 1; i <= 6; ++i) {
+    const auto& l = t["l" + std::to_string(i)];
+    for (double x : l) {
+      ASSERT_GE(x, 0.722);
+      ASSERT_LE(x, 1.042);
+    }
+    EXPECT_NEAR(l.front(), 0.8816, 1e-4);  // starts at neutral
+  }
+  double limited_rows = 0;
+  for (double f : t["limited"]) limited_rows += f != 0 ? 1 : 0;
+  EXPECT_GT(limited_rows, 0);  // the 10 deg roll reaches the soft zone
+  std::remove(out.c_str());
+}
+
+TEST(OfflineRunnerGeometry, WorkspacePrintsTheReachOfEachAxis) {
+  const auto r = run_command(kOffline + " --geometry " + kGeometry + " --workspace");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("surge  +0.249 / -0.274 m"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("yaw    +24.124 / -24.124 deg"), std::string::npos) << r.output;
+  EXPECT_EQ(run_command(kOffline + " --workspace").exit_code, 2);
+}
+
+TEST(OfflineRunnerGeometry, BadGeometryNamesFileLineAndField) {
+  const std::string bad = temp_path("geo") + ".yaml";
+  {
+    std::ofstream f(bad);
+    std::ifstream src(kGeometry);
+    std::string line;
+    while (std::getline(src, line)) f << (line == "  damping: 0.9" ? "  damping: 0" : line) << "\n";
+  }
+  const auto r = run_command(kOffline + " --geometry " + bad + " --workspace");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(bad + ":37: servo.damping: must be a positive number"), std::string::npos)
+      << r.output;
+  std::remove(bad.c_str());
+}
+
+}  // namespace
+}  // namespace motioncue::test

@@ -1,5 +1,5 @@
 # Performance is measured here, never asserted in tests. See README "Figures".
-add_executable(motioncue-benchmarks bench_washout.cpp bench_offline.cpp)
-target_link_libraries(motioncue-benchmarks PRIVATE motioncue_washout motioncue_offline motioncue_config
+add_executable(motioncue-benchmarks bench_washout.cpp bench_offline.cpp bench_platform.cpp)
+target_link_libraries(motioncue-benchmarks PRIVATE motioncue_washout motioncue_platform motioncue_offline motioncue_config
                       benchmark::benchmark benchmark::benchmark_main motioncue_warnings)
 target_compile_definitions(motioncue-benchmarks PRIVATE MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")

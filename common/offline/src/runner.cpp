@@ -1,7 +1,11 @@
 #include "motioncue/offline/runner.hpp"
 
 #include "motioncue/offline/csv.hpp"
+#include "motioncue/platform/actuator_transform.hpp"
 #include "motioncue/washout/washout_filter.hpp"
+
+#include <memory>
+#include <optional>
 
 namespace motioncue::offline {
 
@@ -18,10 +22,12 @@ std::vector<std::string> output_columns(bool with_actuators) {
 }
 
 RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
-                       const std::string& out_path, const Vec3& pilot_head) {
-  washout::WashoutFilter filter(params, pilot_head);
+                       const std::string& out_path, const platform::Geometry* geometry) {
+  washout::WashoutFilter filter(params, geometry ? geometry->pilot_head : Vec3::Zero());
+  std::optional<platform::ActuatorTransform> actuators;
+  if (geometry) actuators.emplace(*geometry);
   CsvWriter csv(out_path);
-  csv.header(output_columns(false));
+  csv.header(output_columns(geometry != nullptr));
   RunSummary sum;
   for (const AircraftSample& s : track.samples) {
     if (!filter.step({s.f, s.w}, track.dt)) ++sum.rejected;
@@ -36,9 +42,16 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
       for (int i = 0; i < 3; ++i) csv.value((*v)[i]);
     for (const auto& P : o.P)
       for (double p : P) csv.value(p);
+    if (actuators) {
+      const platform::ActuatorOutput& a = actuators->step({o.S, o.beta}, track.dt);
+      for (double l : a.command.length) csv.value(l);
+      csv.value(static_cast<unsigned>(a.command.limited()));
+      if (a.command.limited() != 0) ++sum.limited_steps;
+    }
     csv.end_row();
   }
   csv.close();
+  if (actuators) sum.hard_clips = actuators->hard_clips();
   return sum;
 }
 

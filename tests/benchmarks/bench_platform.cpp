@@ -1,0 +1,64 @@
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/platform/actuator_limiter.hpp"
+#include "motioncue/platform/kinematics.hpp"
+
+using namespace motioncue;
+using namespace motioncue::platform;
+
+namespace {
+
+const Geometry& geometry() {
+  static const Geometry g =
+      config::load_geometry(std::string(MOTIONCUE_CONFIG_DIR) + "/platform/default.yaml");
+  return g;
+}
+
+std::vector<Pose> trajectory(std::size_t n) {
+  std::vector<Pose> v(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * 0.002;
+    v[k].S = Vec3(0.15 * std::sin(0.7 * t), 0.12 * std::sin(1.1 * t), 0.1 * std::sin(0.5 * t));
+    v[k].beta = Vec3(0.2 * std::sin(0.9 * t), 0.15 * std::sin(0.6 * t), 0.2 * std::sin(0.3 * t));
+  }
+  return v;
+}
+
+// Inverse kinematics of a pose and the soft, rate and hard limiting of its six lengths.
+void inverse_kinematics_with_limiting(benchmark::State& state) {
+  const auto poses = trajectory(4096);
+  ActuatorLimiter lim(geometry());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Lengths raw = inverse_kinematics(geometry(), poses[k++ & 4095]);
+    benchmark::DoNotOptimize(lim.step(raw, 0.002));
+  }
+}
+
+// Forward kinematics along a trajectory (from the previous pose, as at loop rate) and from
+// neutral for poses spread over the workspace (the worst start).
+void forward_kinematics(benchmark::State& state) {
+  const bool from_neutral = state.range(0) != 0;
+  const auto poses = trajectory(4096);
+  std::vector<Lengths> lengths;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    Pose p = poses[k];
+    if (from_neutral) p.S *= 1.5, p.beta *= 1.5;
+    lengths.push_back(inverse_kinematics(geometry(), p));
+  }
+  ForwardKinematics fk(geometry());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    if (from_neutral) fk.reset();
+    benchmark::DoNotOptimize(fk.solve(lengths[k++ & 4095]));
+  }
+}
+
+}  // namespace
+
+BENCHMARK(inverse_kinematics_with_limiting);
+BENCHMARK(forward_kinematics)->Arg(0)->Arg(1)->ArgNames({"from_neutral"});
