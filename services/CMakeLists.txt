@@ -1,2 +1,17 @@
-# One folder per executable. offline/ is the DDS-free runner of the whole chain.
+# One folder per executable. offline/ is the DDS-free runner of the whole chain; the others
+# are the distributed suite's services and tools.
+add_subdirectory(common)
 add_subdirectory(offline)
+
+function(motioncue_service name dir)
+  add_executable(${name} ${dir}/main.cpp)
+  target_link_libraries(${name} PRIVATE motioncue_service motioncue_warnings ${ARGN})
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+motioncue_service(motioncue-flight flight)
+motioncue_service(motioncue-washout washout)
+motioncue_service(motioncue-actuators actuators)
+motioncue_service(motioncue-platform platform)
+motioncue_service(motioncue-supervisor supervisor)
+motioncue_service(motioncue-record record)

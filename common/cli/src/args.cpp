@@ -7,6 +7,8 @@
 
 #include "motioncue/cli/version.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 namespace motioncue::cli {
 
 Args::Args(std::string program, std::string summary)
@@ -71,6 +73,34 @@ bool Args::parse(int argc, char** argv) {
     return false;
   }
   return true;
+}
+
+void Args::apply_config_file(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw UsageError(path + ": cannot open file");
+  } catch (const YAML::Exception& e) {
+    throw UsageError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  if (!root.IsMap()) throw UsageError(path + ":1: the file must be a YAML mapping");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const std::string line = std::to_string(it->first.Mark().line + 1);
+    const auto o = opts_.find("--" + key);
+    if (o == opts_.end() || key == "help" || key == "version" || key == "config")
+      throw UsageError(path + ":" + line + ": " + key + ": unknown key");
+    if (!it->second.IsScalar()) throw UsageError(path + ":" + line + ": " + key + ": must be a single value");
+    if (values_.count(o->first)) continue;  // the command line wins
+    const std::string v = it->second.Scalar();
+    if (o->second.is_flag) {
+      if (v == "true") values_[o->first] = "1";
+      else if (v != "false") throw UsageError(path + ":" + line + ": " + key + ": must be true or false");
+    } else {
+      values_[o->first] = v;
+    }
+  }
 }
 
 bool Args::has(const std::string& name) const {

@@ -28,6 +28,10 @@ class Args {
 
   // Returns false when --help or --version was printed (exit 0). Throws UsageError.
   bool parse(int argc, char** argv);
+  // Fills options not given on the command line from a YAML mapping whose keys are the option
+  // names without "--" (a flag takes true or false). Unknown keys and bad values are errors
+  // "FILE:LINE: KEY: message" (UsageError).
+  void apply_config_file(const std::string& path);
 
   bool has(const std::string& name) const;
   std::string get(const std::string& name) const;  // value or default; UsageError if neither

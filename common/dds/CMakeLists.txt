@@ -1,0 +1,6 @@
+# DDS support for the services (Fast DDS 2.9): participants from XML profiles, typed readers
+# and writers, monotonic clock, shutdown on signals. Support only: algorithms never see DDS.
+add_library(motioncue_dds STATIC src/participant.cpp src/runtime.cpp)
+target_include_directories(motioncue_dds PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(motioncue_dds PUBLIC motioncue_idl fastrtps fastcdr Threads::Threads
+                      PRIVATE motioncue_warnings)

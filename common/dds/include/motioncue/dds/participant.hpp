@@ -1,0 +1,174 @@
+// One DomainParticipant per process, built from the project's XML QoS profiles, with typed
+// writers and readers whose QoS come from named profiles (stream, stream_latest, state,
+// command). Constructors throw std::runtime_error with a reason on any failure.
+#pragma once
+
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "motioncue/dds/runtime.hpp"
+
+namespace motioncue::bus {
+
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+// Topic names, one per concept.
+namespace topic {
+inline constexpr const char* kAircraftMotion = "motioncue/aircraft_motion";
+inline constexpr const char* kFlightPhase = "motioncue/flight_phase";
+inline constexpr const char* kPlatformPose = "motioncue/platform_pose";
+inline constexpr const char* kActuatorCommand = "motioncue/actuator_command";
+inline constexpr const char* kPlatformState = "motioncue/platform_state";
+inline constexpr const char* kParamTargets = "motioncue/param_targets";
+inline constexpr const char* kParamStatus = "motioncue/param_status";
+inline constexpr const char* kMotionCommand = "motioncue/motion_command";
+inline constexpr const char* kParamRequest = "motioncue/param_request";
+inline constexpr const char* kSupervisorStatus = "motioncue/supervisor_status";
+}  // namespace topic
+
+enum class Transport { kUdpLoopback, kShmLoopback, kLan };
+Transport parse_transport(const std::string& s);  // "udp", "shm", "lan"; throws otherwise
+
+struct ParticipantOptions {
+  int domain = 0;                 // 0..101
+  Transport transport = Transport::kUdpLoopback;
+  std::string qos_file;           // the XML profiles file
+  std::string name;               // participant name, for tools
+};
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& o);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name);
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* p_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+template <class T, class PubSubType>
+class Writer {
+ public:
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile) : p_(p) {
+    w_ = p.publisher()->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
+    if (w_ == nullptr)
+      throw std::runtime_error("cannot create writer on " + topic_name + " with profile " + profile);
+  }
+  ~Writer() { p_.publisher()->delete_datawriter(w_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  bool write(T& sample) { return w_->write(&sample); }
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus s;
+    w_->get_publication_matched_status(s);
+    return s.current_count;
+  }
+
+ private:
+  Participant& p_;
+  eprosima::fastdds::dds::DataWriter* w_ = nullptr;
+};
+
+template <class T, class PubSubType>
+class Reader {
+ public:
+  // stamp_arrivals: a listener records the monotonic time each sample arrives (for latency);
+  // it does nothing else, and samples are still taken in the caller's loop thread.
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile,
+         bool stamp_arrivals = false)
+      : p_(p) {
+    using eprosima::fastdds::dds::StatusMask;
+    r_ = p.subscriber()->create_datareader_with_profile(
+        p.topic<PubSubType>(topic_name), profile, stamp_arrivals ? &listener_ : nullptr,
+        stamp_arrivals ? StatusMask::data_available() : StatusMask::none());
+    if (r_ == nullptr)
+      throw std::runtime_error("cannot create reader on " + topic_name + " with profile " + profile);
+    r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
+    waitset_.attach_condition(r_->get_statuscondition());
+  }
+  ~Reader() {
+    waitset_.detach_condition(r_->get_statuscondition());
+    p_.subscriber()->delete_datareader(r_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Next valid sample, without blocking. False when there is none.
+  bool take(T& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) return true;
+    return false;
+  }
+  // Blocks up to `timeout` for data (a WaitSet: wakes on arrival). Without the arrival
+  // listener only; with it, poll take() at the loop's own rate.
+  bool wait(std::chrono::nanoseconds timeout) {
+    eprosima::fastdds::dds::ConditionSeq active;
+    const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+    const eprosima::fastrtps::Duration_t d(static_cast<int32_t>(secs.count()),
+                                           static_cast<uint32_t>((timeout - secs).count()));
+    return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
+  }
+  int matched() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
+    r_->get_subscription_matched_status(s);
+    return s.current_count;
+  }
+  std::int64_t last_arrival_ns() const { return listener_.arrival_ns.load(std::memory_order_acquire); }
+  int deadline_misses() const {
+    eprosima::fastdds::dds::RequestedDeadlineMissedStatus s;
+    r_->get_requested_deadline_missed_status(s);
+    return s.total_count;
+  }
+
+ private:
+  struct ArrivalListener : eprosima::fastdds::dds::DataReaderListener {
+    std::atomic<std::int64_t> arrival_ns{0};
+    void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+      arrival_ns.store(monotonic_ns(), std::memory_order_release);
+    }
+  };
+  Participant& p_;
+  ArrivalListener listener_;
+  eprosima::fastdds::dds::DataReader* r_ = nullptr;
+  eprosima::fastdds::dds::WaitSet waitset_;
+};
+
+template <class PubSubType>
+eprosima::fastdds::dds::Topic* Participant::topic(const std::string& name) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  eprosima::fastdds::dds::TypeSupport ts(new PubSubType());
+  if (ts.register_type(p_) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error("cannot register type for " + name);
+  auto* t = p_->create_topic(name, ts.get_type_name(), eprosima::fastdds::dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+}  // namespace motioncue::bus

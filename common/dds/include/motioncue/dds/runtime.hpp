@@ -1,0 +1,19 @@
+// Process runtime for the services: monotonic time, absolute-deadline sleeping, shutdown on
+// SIGINT/SIGTERM.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+namespace motioncue::bus {
+
+std::int64_t monotonic_ns();
+// Sleeps until the CLOCK_MONOTONIC instant t_ns (no drift: deadlines are absolute).
+void sleep_until_ns(std::int64_t t_ns);
+
+// Installs SIGINT/SIGTERM handlers that set the flag; stop_requested() polls it.
+void install_shutdown_handlers();
+bool stop_requested();
+void request_stop();
+
+}  // namespace motioncue::bus

@@ -1,0 +1,152 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- motioncue QoS profiles (Fast DDS 2.9). Loaded with load_XML_profiles_file() and used
+     through create_*_with_profile(): Fast DDS 2.9 ignores XML on modified copies of the
+     default QoS objects. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- Loopback only: nothing leaves the machine (tests, single-computer runs). -->
+      <transport_descriptor>
+        <transport_id>udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+        <maxInitialPeersRange>64</maxInitialPeersRange>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <!-- Several computers: every interface. -->
+      <transport_descriptor>
+        <transport_id>udp_lan</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- Participants. A short lease so that a killed process is dropped within seconds. -->
+    <participant profile_name="loopback_udp">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports><transport_id>udp_loopback</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <participant profile_name="loopback_shm">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>2</sec></leaseDuration>
+            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <!-- Discovery on loopback UDP; user data through shared memory. -->
+        <userTransports>
+          <transport_id>shm</transport_id>
+          <transport_id>udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Simulator computers on one network: multicast discovery on every interface. -->
+    <participant profile_name="lan">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports>
+          <transport_id>shm</transport_id>
+          <transport_id>udp_lan</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Streams at loop rate. Reliable with a history: the integrating washout must see every
+         sample in order, and a take() a little late must not lose one (a departure from
+         KEEP_LAST 1, which would drop samples the integrators need). The deadline
+         (four 500 Hz periods) is the same on both sides, so writers and readers match. -->
+    <data_writer profile_name="stream">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <!-- A datagram lost on the wire is repaired within a heartbeat (20 ms), long before the
+           64-sample history (128 ms at 500 Hz) overwrites it. The default heartbeat of 3 s
+           loses it for good. -->
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="stream">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+      </times>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <!-- The newest sample only: the platform's servo loop wants the latest command. -->
+    <data_reader profile_name="stream_latest">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- State a late joiner needs: both sides must ask for reliable and transient local. -->
+    <data_writer profile_name="state">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="state">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- Commands: reliable, every one kept until taken; each carries an id for its ack. -->
+    <data_writer profile_name="command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="command">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

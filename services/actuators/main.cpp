@@ -1,0 +1,69 @@
+// motioncue-actuators: actuator transformation and soft limiting, stepped on each pose.
+//
+// Each cycle: wait (at most 100 ms) for platform poses; for each, in order: derive dt from the
+// sample times (guarded), inverse kinematics, soft, rate and hard limiting, forward kinematics
+// of the limited lengths, publish the actuator command.
+#include <cstdio>
+
+#include "PlatformPubSubTypes.h"
+#include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/service/convert.hpp"
+#include "motioncue/service/service.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr const char* kName = "motioncue-actuators";
+
+int run(cli::Args& args) {
+  const double rate = args.get_double("--rate");
+  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  const double dt_nominal = 1.0 / rate;
+  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+  platform::ActuatorTransform transform(geometry);
+
+  bus::Participant part(service::participant_options(args, kName));
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(part, bus::topic::kPlatformPose, "stream");
+  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(part, bus::topic::kActuatorCommand, "stream");
+  service::announce_ready(kName);
+
+  msg::PlatformPose pose;
+  msg::ActuatorCommand cmd;
+  unsigned long long seq = 0, limited = 0;
+  double t_prev = 0;
+  bool have_prev = false;
+  while (!bus::stop_requested()) {
+    if (!pose_in.wait(std::chrono::milliseconds(100))) continue;
+    while (pose_in.take(pose)) {
+      const double t = pose.header().sample_time_s();
+      double dt = have_prev ? t - t_prev : dt_nominal;
+      if (!(dt > 0)) continue;  // never step backwards
+      dt = std::min(dt, 5 * dt_nominal);
+      t_prev = t;
+      have_prev = true;
+      const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), dt);
+      if (o.command.limited() != 0) ++limited;
+      service::fill_command(cmd, o, transform.hard_clips());
+      service::derive_header(cmd.header(), pose.header(), ++seq);
+      cmd_out.write(cmd);
+    }
+  }
+  std::printf("%s: %llu commands, limiting acted in %llu, hard clips %llu, %d deadline misses\n",
+              kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
+              pose_in.deadline_misses());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return service::service_main(
+      argc, argv, kName, "Actuator transformation and soft limiting, stepped on each platform pose.",
+      [](cli::Args& a) {
+        a.option("--geometry", "FILE.yaml", "motion-base geometry",
+                 service::config_dir() + "/platform/default.yaml")
+            .option("--rate", "HZ", "nominal pose rate (guards dt)", "500");
+      },
+      run);
+}

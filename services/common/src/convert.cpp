@@ -1,0 +1,116 @@
+#include "motioncue/service/convert.hpp"
+
+#include <map>
+
+#include "motioncue/dds/runtime.hpp"
+#include "motioncue/washout/param_schema.hpp"
+
+namespace motioncue::service {
+
+void derive_header(msg::Header& h, const msg::Header& from, unsigned long long seq) {
+  h.seq(seq);
+  h.sample_time_s(from.sample_time_s());
+  h.origin_stamp_ns(from.origin_stamp_ns());
+  h.stamp_ns(bus::monotonic_ns());
+}
+
+washout::WashoutInput washout_input(const msg::AircraftMotion& m) {
+  washout::WashoutInput in;
+  for (int i = 0; i < 3; ++i) {
+    in.f_AA[i] = m.specific_force()[static_cast<std::size_t>(i)];
+    in.w_AA[i] = m.body_rate()[static_cast<std::size_t>(i)];
+  }
+  return in;
+}
+
+namespace {
+void put(std::array<double, 3>& dst, const Vec3& v) {
+  for (std::size_t i = 0; i < 3; ++i) dst[i] = v[static_cast<Eigen::Index>(i)];
+}
+Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+}  // namespace
+
+void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected) {
+  put(p.position(), o.S);
+  put(p.velocity(), o.S_dot);
+  put(p.acceleration(), o.S_ddot);
+  put(p.attitude(), o.beta);
+  put(p.attitude_rate(), o.beta_dot);
+  put(p.body_rate(), o.w_S);
+  put(p.pilot_force(), o.f_p);
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t i = 0; i < 4; ++i) p.adaptive_p()[4 * c + i] = o.P[c][i];
+  p.rejected_samples(rejected);
+}
+
+platform::Pose pose_of(const msg::PlatformPose& p) { return {get(p.position()), get(p.attitude())}; }
+
+void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o, unsigned long long hard_clips) {
+  c.length(o.command.length);
+  c.velocity(o.command.velocity);
+  c.soft_mask(o.command.soft_mask);
+  c.rate_mask(o.command.rate_mask);
+  c.hard_mask(o.command.hard_mask);
+  c.fault(o.command.fault);
+  put(c.commanded_position(), o.commanded_pose.S);
+  put(c.commanded_attitude(), o.commanded_pose.beta);
+  c.hard_clips(hard_clips);
+}
+
+platform::Lengths lengths_of(const msg::ActuatorCommand& c) { return c.length(); }
+
+void fill_state(msg::PlatformState& s, const platform::BaseStatus& b) {
+  s.mode(static_cast<uint8_t>(b.mode));
+  s.setpoint(b.setpoint);
+  s.measured(b.feedback.length);
+  put(s.position(), b.pose.S);
+  put(s.attitude(), b.pose.beta);
+  s.fault(b.fault);
+  s.faults(b.faults);
+}
+
+void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) {
+  const auto& schema = washout::ParamSchema::instance();
+  out.resize(schema.size());
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    out[i].name(schema.specs()[i].name);
+    out[i].value(schema.specs()[i].get(p));
+  }
+}
+
+bool params_from(const std::vector<msg::Param>& in, const std::string& cost_order,
+                 washout::WashoutParams& out, std::string* why) {
+  const auto& schema = washout::ParamSchema::instance();
+  const auto order = washout::parse_cost_order(cost_order);
+  if (!order) {
+    if (why) *why = "cost order '" + cost_order + "' is not 2, 4, 6 or PL";
+    return false;
+  }
+  washout::WashoutParams p;
+  p.cost_order = *order;
+  std::map<std::string, bool> seen;
+  for (const auto& m : in) {
+    const auto* spec = schema.find(m.name());
+    if (spec == nullptr) {
+      if (why) *why = "unknown parameter '" + m.name() + "'";
+      return false;
+    }
+    if (seen[m.name()]) {
+      if (why) *why = "parameter '" + m.name() + "' given twice";
+      return false;
+    }
+    seen[m.name()] = true;
+    spec->ref(p) = m.value();
+  }
+  if (seen.size() != schema.size()) {
+    for (const auto& s : schema.specs())
+      if (!seen.count(s.name)) {
+        if (why) *why = "parameter '" + s.name + "' missing";
+        return false;
+      }
+  }
+  out = p;
+  return true;
+}
+
+}  // namespace motioncue::service

@@ -1,0 +1,166 @@
+#include "motioncue/service/recorder.hpp"
+
+#include <sys/stat.h>
+
+#include "AircraftMotionPubSubTypes.h"
+#include "ControlPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "motioncue/offline/csv.hpp"
+
+namespace motioncue::service {
+
+namespace {
+
+template <std::size_t N>
+void values(offline::CsvWriter& w, const std::array<double, N>& a) {
+  for (double v : a) w.value(v);
+}
+
+void header(offline::CsvWriter& w, const msg::Header& h) {
+  w.value(static_cast<double>(h.seq()));
+  w.value(h.sample_time_s());
+  w.value(static_cast<double>(h.origin_stamp_ns()));
+  w.value(static_cast<double>(h.stamp_ns()));
+}
+
+std::vector<std::string> cols(std::vector<std::string> c) {
+  c.insert(c.begin(), {"seq", "t", "origin_ns", "stamp_ns"});
+  return c;
+}
+
+}  // namespace
+
+struct Recorder::Impl {
+  Impl(bus::Participant& p, const std::string& dir)
+      : motion(p, bus::topic::kAircraftMotion, "stream"),
+        pose(p, bus::topic::kPlatformPose, "stream"),
+        command(p, bus::topic::kActuatorCommand, "stream"),
+        state(p, bus::topic::kPlatformState, "stream"),
+        phase(p, bus::topic::kFlightPhase, "state"),
+        status(p, bus::topic::kParamStatus, "state"),
+        motion_csv(dir + "/aircraft_motion.csv"),
+        pose_csv(dir + "/platform_pose.csv"),
+        command_csv(dir + "/actuator_command.csv"),
+        state_csv(dir + "/platform_state.csv"),
+        phase_csv(dir + "/flight_phase.csv"),
+        status_csv(dir + "/param_status.csv") {
+    motion_csv.header(cols({"fx", "fy", "fz", "p", "q", "r", "airspeed", "altitude", "roll", "pitch", "heading"}));
+    std::vector<std::string> pc{"sx", "sy", "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx", "wy", "wz"};
+    for (const char* a : {"x", "y", "z"})
+      for (int i = 1; i <= 4; ++i) pc.push_back(std::string("P_") + a + std::to_string(i));
+    pc.push_back("rejected");
+    pose_csv.header(cols(pc));
+    std::vector<std::string> cc;
+    for (int i = 1; i <= 6; ++i) cc.push_back("l" + std::to_string(i));
+    for (const char* c : {"limited", "hard_mask", "fault", "hard_clips"}) cc.push_back(c);
+    command_csv.header(cols(cc));
+    std::vector<std::string> sc{"mode"};
+    for (int i = 1; i <= 6; ++i) sc.push_back("m" + std::to_string(i));
+    for (const char* c : {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received",
+                          "command_seq", "command_latency_ns"})
+      sc.push_back(c);
+    state_csv.header(cols(sc));
+    phase_csv.header(cols({"on_ground", "touchdown", "turbulence"}));
+    status_csv.header(cols({"target_revision", "rate_limiting", "limited_count"}));
+  }
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion;
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose;
+  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> command;
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state;
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase;
+  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status;
+  offline::CsvWriter motion_csv, pose_csv, command_csv, state_csv, phase_csv, status_csv;
+};
+
+Recorder::Recorder(bus::Participant& part, const std::string& out_dir) {
+  ::mkdir(out_dir.c_str(), 0755);
+  impl_ = std::make_unique<Impl>(part, out_dir);
+}
+
+Recorder::~Recorder() = default;
+
+int Recorder::matched_writers() const {
+  return impl_->motion.matched() + impl_->pose.matched() + impl_->command.matched() + impl_->state.matched();
+}
+
+bool Recorder::wait(std::chrono::nanoseconds timeout) { return impl_->motion.wait(timeout); }
+
+std::size_t Recorder::poll() {
+  Impl& r = *impl_;
+  std::size_t n = 0;
+  msg::AircraftMotion m;
+  while (r.motion.take(m)) {
+    header(r.motion_csv, m.header());
+    values(r.motion_csv, m.specific_force());
+    values(r.motion_csv, m.body_rate());
+    r.motion_csv.value(m.airspeed_mps());
+    r.motion_csv.value(m.altitude_m());
+    values(r.motion_csv, m.attitude());
+    r.motion_csv.end_row();
+    ++counts_.motion, ++n;
+  }
+  msg::PlatformPose p;
+  while (r.pose.take(p)) {
+    header(r.pose_csv, p.header());
+    values(r.pose_csv, p.position());
+    values(r.pose_csv, p.attitude());
+    values(r.pose_csv, p.pilot_force());
+    values(r.pose_csv, p.body_rate());
+    values(r.pose_csv, p.adaptive_p());
+    r.pose_csv.value(static_cast<double>(p.rejected_samples()));
+    r.pose_csv.end_row();
+    ++counts_.pose, ++n;
+  }
+  msg::ActuatorCommand c;
+  while (r.command.take(c)) {
+    header(r.command_csv, c.header());
+    values(r.command_csv, c.length());
+    r.command_csv.value(static_cast<unsigned>(c.soft_mask() | c.rate_mask() | c.hard_mask()));
+    r.command_csv.value(static_cast<unsigned>(c.hard_mask()));
+    r.command_csv.value(static_cast<unsigned>(c.fault()));
+    r.command_csv.value(static_cast<double>(c.hard_clips()));
+    r.command_csv.end_row();
+    ++counts_.command, ++n;
+  }
+  msg::PlatformState s;
+  while (r.state.take(s)) {
+    header(r.state_csv, s.header());
+    r.state_csv.value(static_cast<unsigned>(s.mode()));
+    values(r.state_csv, s.measured());
+    values(r.state_csv, s.position());
+    values(r.state_csv, s.attitude());
+    r.state_csv.value(static_cast<double>(s.faults()));
+    r.state_csv.value(static_cast<double>(s.commands_received()));
+    r.state_csv.value(static_cast<double>(s.command_seq()));
+    r.state_csv.value(static_cast<double>(s.command_latency_ns()));
+    r.state_csv.end_row();
+    ++counts_.state, ++n;
+  }
+  msg::FlightPhase f;
+  while (r.phase.take(f)) {
+    header(r.phase_csv, f.header());
+    r.phase_csv.value(static_cast<unsigned>(f.on_ground()));
+    r.phase_csv.value(static_cast<unsigned>(f.touchdown()));
+    r.phase_csv.value(f.turbulence_level());
+    r.phase_csv.end_row();
+    ++counts_.phase, ++n;
+  }
+  msg::ParamStatus ps;
+  while (r.status.take(ps)) {
+    header(r.status_csv, ps.header());
+    r.status_csv.value(static_cast<double>(ps.target_revision()));
+    r.status_csv.value(static_cast<unsigned>(ps.rate_limiting()));
+    r.status_csv.value(static_cast<unsigned>(ps.limited().size()));
+    r.status_csv.end_row();
+    ++counts_.param_status, ++n;
+  }
+  return n;
+}
+
+void Recorder::close() {
+  Impl& r = *impl_;
+  for (auto* w : {&r.motion_csv, &r.pose_csv, &r.command_csv, &r.state_csv, &r.phase_csv, &r.status_csv})
+    w->close();
+}
+
+}  // namespace motioncue::service

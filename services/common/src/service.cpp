@@ -1,0 +1,59 @@
+#include "motioncue/service/service.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "motioncue/config/config_error.hpp"
+
+namespace motioncue::service {
+
+std::string config_dir() {
+  if (const char* env = std::getenv("MOTIONCUE_CONFIG_DIR")) return env;
+  return MOTIONCUE_DEFAULT_CONFIG_DIR;
+}
+
+bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name) {
+  bus::ParticipantOptions o;
+  o.domain = static_cast<int>(args.get_int("--domain", 0, 101));
+  o.qos_file = args.get("--qos");
+  o.name = name;
+  try {
+    o.transport = bus::parse_transport(args.get("--transport"));
+  } catch (const std::runtime_error& e) {
+    throw cli::UsageError(std::string("--transport: ") + e.what());
+  }
+  return o;
+}
+
+int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
+                 const std::function<void(cli::Args&)>& declare,
+                 const std::function<int(cli::Args&)>& run) {
+  try {
+    cli::Args args(name, summary);
+    args.option("--domain", "N", "DDS domain id, 0..101", "0")
+        .option("--config", "FILE.yaml", "options from a YAML file (keys: option names)")
+        .option("--qos", "FILE.xml", "Fast DDS QoS profiles", config_dir() + "/qos/motioncue.xml")
+        .option("--transport", "udp|shm|lan",
+                "loopback UDP, loopback shared memory, or every interface (several computers)",
+                "udp");
+    declare(args);
+    if (!args.parse(argc, argv)) return 0;
+    if (args.has("--config")) args.apply_config_file(args.get("--config"));
+    bus::install_shutdown_handlers();
+    return run(args);
+  } catch (const cli::UsageError& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return 1;
+  }
+}
+
+void announce_ready(const std::string& name) {
+  std::printf("%s: ready\n", name.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace motioncue::service

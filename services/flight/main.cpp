@@ -1,0 +1,119 @@
+// motioncue-flight: the flight/turbulence model stub, the clock of the pipeline.
+//
+// The scenario's track is made once at start (plain formulas and filters, seeded). Then, each
+// period on absolute deadlines: publish aircraft motion sample k, and the flight phase when a
+// flag changes. Optionally it first waits for its subscribers, so that no sample is lost.
+#include <cstdio>
+
+#include "AircraftMotionPubSubTypes.h"
+#include "motioncue/config/scenario_yaml.hpp"
+#include "motioncue/offline/csv.hpp"
+#include "motioncue/service/service.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr const char* kName = "motioncue-flight";
+
+void dump_track(const std::string& path, const offline::Track& t) {
+  offline::CsvWriter w(path);
+  w.header({"t", "fx", "fy", "fz", "p", "q", "r", "on_ground", "touchdown", "turbulence"});
+  for (const auto& s : t.samples) {
+    w.value(s.t);
+    for (int i = 0; i < 3; ++i) w.value(s.f[i]);
+    for (int i = 0; i < 3; ++i) w.value(s.w[i]);
+    w.value(static_cast<unsigned>(s.on_ground));
+    w.value(static_cast<unsigned>(s.touchdown));
+    w.value(s.turbulence);
+    w.end_row();
+  }
+  w.close();
+}
+
+int run(cli::Args& args) {
+  const double rate = args.get_double("--rate");
+  if (!(rate >= 10 && rate <= 5000)) throw cli::UsageError("--rate must be in [10, 5000] Hz");
+  const config::FlightScenario sc = config::load_flight_scenario(args.get("--scenario"), rate);
+  const auto& samples = sc.flight.track.samples;
+  if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
+  const long wait_for = args.get_int("--wait-subscribers", 0, 64);
+
+  bus::Participant part(service::participant_options(args, kName));
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(part, bus::topic::kAircraftMotion, "stream");
+  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(part, bus::topic::kFlightPhase, "state");
+  service::announce_ready(kName);
+
+  const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
+  while (motion_out.matched() < wait_for && !bus::stop_requested()) {
+    if (bus::monotonic_ns() > give_up) throw std::runtime_error("subscribers did not appear within 30 s");
+    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+  }
+  std::printf("%s: %s, %zu samples at %.6g Hz\n", kName, sc.name.c_str(), samples.size(), rate);
+  std::fflush(stdout);
+
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  msg::AircraftMotion m;
+  msg::FlightPhase phase;
+  phase.scenario(sc.name);
+  unsigned long long late = 0;
+  const bool repeat = args.has("--repeat");
+  double t_offset = 0;
+  std::int64_t deadline = bus::monotonic_ns();
+  std::size_t k = 0;
+  bool first = true;
+  while (!bus::stop_requested()) {
+    if (k == samples.size()) {
+      if (!repeat) break;
+      k = 0;
+      t_offset += static_cast<double>(samples.size()) / rate;
+    }
+    bus::sleep_until_ns(deadline);
+    const offline::AircraftSample& s = samples[k];
+    const offline::InfoSample& info = sc.flight.info[k];
+    const std::int64_t now = bus::monotonic_ns();
+    if (now > deadline + period_ns / 2) ++late;
+    m.header().seq(m.header().seq() + 1);
+    m.header().sample_time_s(s.t + t_offset);
+    m.header().origin_stamp_ns(now);
+    m.header().stamp_ns(now);
+    for (std::size_t i = 0; i < 3; ++i) {
+      m.specific_force()[i] = s.f[static_cast<Eigen::Index>(i)];
+      m.body_rate()[i] = s.w[static_cast<Eigen::Index>(i)];
+      m.attitude()[i] = info.attitude[static_cast<Eigen::Index>(i)];
+    }
+    m.airspeed_mps(info.airspeed);
+    m.altitude_m(info.altitude);
+    motion_out.write(m);
+    if (first || s.on_ground != phase.on_ground() || s.touchdown != phase.touchdown() ||
+        s.turbulence != phase.turbulence_level()) {
+      phase.header() = m.header();
+      phase.on_ground(s.on_ground);
+      phase.touchdown(s.touchdown);
+      phase.turbulence_level(s.turbulence);
+      phase_out.write(phase);
+      first = false;
+    }
+    ++k;
+    deadline += period_ns;
+  }
+  std::printf("%s: published %llu samples, %llu late by more than half a period\n", kName,
+              static_cast<unsigned long long>(m.header().seq()), late);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return service::service_main(
+      argc, argv, kName, "Flight/turbulence model stub: publishes a scenario's aircraft motion.",
+      [](cli::Args& a) {
+        a.option("--scenario", "FILE.yaml", "flight scenario (configs/scenarios/)",
+                 service::config_dir() + "/scenarios/touch-and-go.yaml")
+            .option("--rate", "HZ", "publication rate", "500")
+            .option("--wait-subscribers", "N", "wait for N aircraft-motion readers before starting", "0")
+            .option("--dump-track", "FILE.csv", "also write the scenario's input track (offline runner format)")
+            .flag("--repeat", "start the scenario again at its end, time running on");
+      },
+      run);
+}

@@ -1,0 +1,123 @@
+// motioncue-platform: motion-base I/O with the simulated base (the default driver).
+//
+// Its own servo loop at --rate (default 1 kHz) on absolute deadlines; it never blocks on DDS
+// (takes are non-blocking, writes are reliable KEEP_LAST and never wait). Each tick:
+//  1. motion commands (engage, park, emergency stop, reset fault): applied directly, acked in
+//     the state with a reason when refused;
+//  2. the newest actuator command, if any: to the base (restarts its watchdog), with its
+//     latency from the aircraft sample's origin stamp to its arrival here;
+//  3. one base step: modes, watchdog (commands late, stopped or non-finite settle the base),
+//     driver write and read;
+//  4. the platform state.
+#include <pthread.h>
+#include <sched.h>
+
+#include <cstdio>
+
+#include "ControlPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/service/convert.hpp"
+#include "motioncue/service/service.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr const char* kName = "motioncue-platform";
+
+void raise_priority() {
+  sched_param sp{};
+  sp.sched_priority = 80;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+    std::fprintf(stderr, "%s: --realtime: cannot use SCHED_FIFO (needs root or CAP_SYS_NICE); "
+                 "running at normal priority\n", kName);
+}
+
+int run(cli::Args& args) {
+  const double rate = args.get_double("--rate");
+  if (!(rate >= 100 && rate <= 10000)) throw cli::UsageError("--rate must be in [100, 10000] Hz");
+  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+  platform::SimulatedDriver driver(geometry, platform::park_lengths(geometry));
+  platform::MotionBase base(geometry, driver);
+
+  // Participants first, then the loop thread's priority: DDS threads inherit the creator's.
+  bus::Participant part(service::participant_options(args, kName));
+  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
+      part, bus::topic::kActuatorCommand, "stream_latest", /*stamp_arrivals=*/true);
+  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(part, bus::topic::kMotionCommand, "command");
+  bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(part, bus::topic::kPlatformState, "stream");
+  if (args.has("--realtime")) raise_priority();
+  if (args.has("--engage")) base.engage();
+  service::announce_ready(kName);
+
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
+  const double dt = 1.0 / rate;
+  msg::ActuatorCommand cmd;
+  msg::MotionCommand mc;
+  msg::PlatformState st;
+  unsigned long long seq = 0, received = 0, overruns = 0;
+  std::int64_t deadline = bus::monotonic_ns();
+  while (!bus::stop_requested()) {
+    deadline += period_ns;
+    bus::sleep_until_ns(deadline);
+    const std::int64_t now = bus::monotonic_ns();
+    if (now > deadline + period_ns) {  // overran by more than a tick: re-anchor, count it
+      ++overruns;
+      deadline = now;
+    }
+
+    while (motion_in.take(mc)) {  // 1
+      std::string why;
+      bool ok = true;
+      switch (mc.kind()) {
+        case msg::MotionCommandKind::ENGAGE: ok = base.engage(&why); break;
+        case msg::MotionCommandKind::PARK: ok = base.park(&why); break;
+        case msg::MotionCommandKind::EMERGENCY_STOP: base.emergency_stop(); break;
+        case msg::MotionCommandKind::RESET_FAULT: ok = base.reset_fault(&why); break;
+      }
+      st.last_motion_command_id(mc.id());
+      st.last_motion_command_accepted(ok);
+      st.last_motion_command_reason(why);
+      std::printf("%s: motion command %llu from %s: %s%s\n", kName,
+                  static_cast<unsigned long long>(mc.id()), mc.source().c_str(),
+                  ok ? "done" : "refused: ", why.c_str());
+      std::fflush(stdout);
+    }
+    bool fresh = false;  // 2
+    while (cmd_in.take(cmd)) fresh = true;
+    if (fresh) {
+      base.command(service::lengths_of(cmd));
+      ++received;
+      st.command_seq(cmd.header().seq());
+      st.command_sample_time_s(cmd.header().sample_time_s());
+      st.command_latency_ns(cmd_in.last_arrival_ns() - cmd.header().origin_stamp_ns());
+    }
+    service::fill_state(st, base.step(dt));  // 3
+    st.commands_received(received);  // 4
+    st.header().seq(++seq);
+    st.header().sample_time_s(st.command_sample_time_s());
+    st.header().origin_stamp_ns(cmd.header().origin_stamp_ns());
+    st.header().stamp_ns(bus::monotonic_ns());
+    state_out.write(st);
+  }
+  std::printf("%s: %llu ticks, %llu commands, %llu overruns, %llu faults, final mode %s\n", kName,
+              seq, received, overruns, static_cast<unsigned long long>(base.status().faults),
+              platform::mode_name(base.status().mode));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return service::service_main(
+      argc, argv, kName, "Motion-base I/O: the simulated six-actuator base and its safety modes.",
+      [](cli::Args& a) {
+        a.option("--geometry", "FILE.yaml", "motion-base geometry, servo and profile limits",
+                 service::config_dir() + "/platform/default.yaml")
+            .option("--rate", "HZ", "servo loop rate", "1000")
+            .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
+            .flag("--realtime", "run the servo loop SCHED_FIFO (root)");
+      },
+      run);
+}

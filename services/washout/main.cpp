@@ -1,0 +1,146 @@
+// motioncue-washout: the hybrid washout filter, stepped on each aircraft sample.
+//
+// Each cycle, in this order:
+//  1. new parameter targets? Validate the whole set; hand it to the eq. (5) rate limiter, or
+//     refuse it with a reason in the status (nothing changes then).
+//  2. wait (at most 100 ms) for aircraft samples; for each, in order: derive dt from the
+//     sample times (guarded), step the rate limiter and push the effective set into the filter,
+//     step the filter, publish the platform pose.
+//  3. publish the parameter status when rate limiting starts or ends, and every 0.5 s.
+#include <cstdio>
+
+#include "AircraftMotionPubSubTypes.h"
+#include "ControlPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/service/convert.hpp"
+#include "motioncue/service/service.hpp"
+#include "motioncue/washout/param_limiter.hpp"
+#include "motioncue/washout/param_schema.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr const char* kName = "motioncue-washout";
+
+int run(cli::Args& args) {
+  const double rate = args.get_double("--rate");
+  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  const double dt_nominal = 1.0 / rate;
+  const config::ParamSetFile initial = config::load_param_set(args.get("--params"), dt_nominal);
+  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+
+  washout::WashoutFilter filter(initial.params, geometry.pilot_head);
+  washout::ParamRateLimiter limiter(initial.params);
+  std::string set_name = initial.configuration, rejected;
+  unsigned long long target_revision = 0;
+
+  bus::Participant part(service::participant_options(args, kName));
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(part, bus::topic::kAircraftMotion, "stream");
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(part, bus::topic::kParamTargets, "state");
+  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(part, bus::topic::kPlatformPose, "stream");
+  bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(part, bus::topic::kParamStatus, "state");
+  service::announce_ready(kName);
+
+  msg::AircraftMotion m;
+  msg::PlatformPose pose;
+  msg::ParamTargets targets;
+  msg::ParamStatus status;
+  unsigned long long seq = 0, samples = 0, clamped = 0, out_of_order = 0;
+  double t_prev = 0;
+  bool have_prev = false, was_limiting = true;
+  std::int64_t next_status_ns = 0;
+
+  while (!bus::stop_requested()) {
+    // 1. Parameter targets (validated as a whole set, applied whole or refused).
+    bool status_due = false;
+    while (targets_in.take(targets)) {
+      washout::WashoutParams p;
+      std::string why;
+      if (service::params_from(targets.params(), targets.cost_order(), p, &why)) {
+        const auto issues = washout::validate(p, dt_nominal);
+        if (issues.empty()) {
+          limiter.set_target(p);
+          filter.set_params(limiter.effective());  // the cost order switches at once
+          set_name = targets.set_name();
+          target_revision = targets.revision();
+          rejected.clear();
+        } else {
+          why = issues.front().name + ": " + issues.front().message;
+        }
+      }
+      if (!why.empty()) rejected = "revision " + std::to_string(targets.revision()) + " refused: " + why;
+      status_due = true;
+    }
+
+    // 2. Aircraft samples, each in order.
+    if (!motion_in.wait(std::chrono::milliseconds(100))) continue;
+    while (motion_in.take(m)) {
+      const double t = m.header().sample_time_s();
+      double dt = dt_nominal;
+      if (have_prev) {
+        dt = t - t_prev;
+        if (!(dt > 0)) {  // duplicate or out of order: never step backwards
+          ++out_of_order;
+          continue;
+        }
+        if (dt > 5 * dt_nominal) {  // a gap (pause, lost samples): step at most 5 periods
+          dt = 5 * dt_nominal;
+          ++clamped;
+        }
+      }
+      t_prev = t;
+      have_prev = true;
+      if (limiter.limiting()) {  // eq. (5) at the loop rate, then into the filter
+        limiter.step(dt);
+        filter.set_params(limiter.effective());
+      }
+      filter.step(service::washout_input(m), dt);
+      service::fill_pose(pose, filter.output(), filter.rejected_steps());
+      service::derive_header(pose.header(), m.header(), ++seq);
+      pose_out.write(pose);
+      ++samples;
+    }
+
+    // 3. Parameter status.
+    const std::int64_t now = bus::monotonic_ns();
+    if (status_due || limiter.limiting() != was_limiting || now >= next_status_ns) {
+      status.header().seq(status.header().seq() + 1);
+      status.header().sample_time_s(t_prev);
+      status.header().stamp_ns(now);
+      status.target_revision(target_revision);
+      status.set_name(set_name);
+      status.rate_limiting(limiter.limiting());
+      status.limited().clear();
+      for (std::size_t i : limiter.limited())
+        status.limited().push_back(washout::ParamSchema::instance().specs()[i].name);
+      service::fill_params(status.effective(), limiter.effective());
+      status.rejected_reason(rejected);
+      status_out.write(status);
+      next_status_ns = now + 500'000'000;
+      was_limiting = limiter.limiting();
+    }
+  }
+  std::printf("%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
+              "%d deadline misses\n",
+              kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), clamped,
+              out_of_order, motion_in.deadline_misses());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return service::service_main(
+      argc, argv, kName, "The hybrid washout filter, stepped on each aircraft motion sample.",
+      [](cli::Args& a) {
+        a.option("--params", "FILE.yaml", "the parameter set to start with",
+                 service::config_dir() + "/washout/AW4G.yaml")
+            .option("--geometry", "FILE.yaml", "motion-base geometry (the pilot's head position)",
+                    service::config_dir() + "/platform/default.yaml")
+            .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500");
+      },
+      run);
+}
