@@ -1,16 +1,13 @@
 #!/usr/bin/env bash
-# Sets up a fresh Debian 12 machine (as root), builds motioncue and runs the main job.
-# Usage: deploy/run-demo.sh [BUILD_DIR]
+# Sets up a fresh Debian 12 machine (as root), builds motioncue and runs the main job: the whole
+# suite on loopback (separate processes over DDS, the simulated base, the touch-and-go
+# scenario), with live progress, a summary, and a recording in out/suite/.
+# Usage: deploy/run-demo.sh [extra motioncue-suite options, e.g. --scenario FILE]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-"$here/build"}
-
+build="$here/build"
 bash "$here/deploy/install-deps.sh"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j2
-out="$here/out"
-mkdir -p "$out"
-for scenario in long-double-pulse vert-double-pulse uncoordinated-roll yaw-ramp; do
-  "$build/services/offline/motioncue-offline" --scenario "$scenario" \
-    --params "$here/configs/washout/AW4G.yaml" --output "$out/$scenario-AW4G.csv"
-done
+cd "$here"
+exec "$build/services/motioncue-suite" --domain 42 --out "$here/out/suite" "$@"

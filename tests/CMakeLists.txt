@@ -17,6 +17,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(behaviour)
+add_subdirectory(integration)
 
 # Formatting is part of the suite: every C++ source must match .clang-format.
 find_program(CLANG_FORMAT clang-format)

@@ -24,8 +24,11 @@ int run(cli::Args& args) {
   platform::ActuatorTransform transform(geometry);
 
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(part, bus::topic::kPlatformPose, "stream");
-  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(part, bus::topic::kActuatorCommand, "stream");
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
+      part, bus::topic::kPlatformPose, "stream");
+  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(
+      part, bus::topic::kActuatorCommand, "stream");
+  if (args.has("--realtime")) service::raise_loop_priority(kName);
   service::announce_ready(kName);
 
   msg::PlatformPose pose;
@@ -59,10 +62,12 @@ int run(cli::Args& args) {
 
 int main(int argc, char** argv) {
   return service::service_main(
-      argc, argv, kName, "Actuator transformation and soft limiting, stepped on each platform pose.",
+      argc, argv, kName,
+      "Actuator transformation and soft limiting, stepped on each platform pose.",
       [](cli::Args& a) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry",
                  service::config_dir() + "/platform/default.yaml")
+            .flag("--realtime", "run the loop thread SCHED_FIFO (root)")
             .option("--rate", "HZ", "nominal pose rate (guards dt)", "500");
       },
       run);

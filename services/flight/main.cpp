@@ -40,13 +40,16 @@ int run(cli::Args& args) {
   const long wait_for = args.get_int("--wait-subscribers", 0, 64);
 
   bus::Participant part(service::participant_options(args, kName));
-  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(part, bus::topic::kAircraftMotion, "stream");
-  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(part, bus::topic::kFlightPhase, "state");
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(
+      part, bus::topic::kAircraftMotion, "stream");
+  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(
+      part, bus::topic::kFlightPhase, "state");
   service::announce_ready(kName);
 
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
   while (motion_out.matched() < wait_for && !bus::stop_requested()) {
-    if (bus::monotonic_ns() > give_up) throw std::runtime_error("subscribers did not appear within 30 s");
+    if (bus::monotonic_ns() > give_up)
+      throw std::runtime_error("subscribers did not appear within 30 s");
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   }
   std::printf("%s: %s, %zu samples at %.6g Hz\n", kName, sc.name.c_str(), samples.size(), rate);
@@ -97,6 +100,8 @@ int run(cli::Args& args) {
     ++k;
     deadline += period_ns;
   }
+  motion_out.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
+  phase_out.wait_for_acks(std::chrono::milliseconds(200));
   std::printf("%s: published %llu samples, %llu late by more than half a period\n", kName,
               static_cast<unsigned long long>(m.header().seq()), late);
   return 0;
@@ -111,8 +116,10 @@ int main(int argc, char** argv) {
         a.option("--scenario", "FILE.yaml", "flight scenario (configs/scenarios/)",
                  service::config_dir() + "/scenarios/touch-and-go.yaml")
             .option("--rate", "HZ", "publication rate", "500")
-            .option("--wait-subscribers", "N", "wait for N aircraft-motion readers before starting", "0")
-            .option("--dump-track", "FILE.csv", "also write the scenario's input track (offline runner format)")
+            .option("--wait-subscribers", "N", "wait for N aircraft-motion readers before starting",
+                    "0")
+            .option("--dump-track", "FILE.csv",
+                    "also write the scenario's input track (offline runner format)")
             .flag("--repeat", "start the scenario again at its end, time running on");
       },
       run);

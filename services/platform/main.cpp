@@ -9,9 +9,6 @@
 //  3. one base step: modes, watchdog (commands late, stopped or non-finite settle the base),
 //     driver write and read;
 //  4. the platform state.
-#include <pthread.h>
-#include <sched.h>
-
 #include <cstdio>
 
 #include "ControlPubSubTypes.h"
@@ -26,14 +23,6 @@ namespace {
 
 constexpr const char* kName = "motioncue-platform";
 
-void raise_priority() {
-  sched_param sp{};
-  sp.sched_priority = 80;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-    std::fprintf(stderr, "%s: --realtime: cannot use SCHED_FIFO (needs root or CAP_SYS_NICE); "
-                 "running at normal priority\n", kName);
-}
-
 int run(cli::Args& args) {
   const double rate = args.get_double("--rate");
   if (!(rate >= 100 && rate <= 10000)) throw cli::UsageError("--rate must be in [100, 10000] Hz");
@@ -45,9 +34,11 @@ int run(cli::Args& args) {
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
       part, bus::topic::kActuatorCommand, "stream_latest", /*stamp_arrivals=*/true);
-  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(part, bus::topic::kMotionCommand, "command");
-  bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(part, bus::topic::kPlatformState, "stream");
-  if (args.has("--realtime")) raise_priority();
+  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
+      part, bus::topic::kMotionCommand, "command");
+  bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
+      part, bus::topic::kPlatformState, "stream");
+  if (args.has("--realtime")) service::raise_loop_priority(kName);
   if (args.has("--engage")) base.engage();
   service::announce_ready(kName);
 
@@ -71,10 +62,18 @@ int run(cli::Args& args) {
       std::string why;
       bool ok = true;
       switch (mc.kind()) {
-        case msg::MotionCommandKind::ENGAGE: ok = base.engage(&why); break;
-        case msg::MotionCommandKind::PARK: ok = base.park(&why); break;
-        case msg::MotionCommandKind::EMERGENCY_STOP: base.emergency_stop(); break;
-        case msg::MotionCommandKind::RESET_FAULT: ok = base.reset_fault(&why); break;
+        case msg::MotionCommandKind::ENGAGE:
+          ok = base.engage(&why);
+          break;
+        case msg::MotionCommandKind::PARK:
+          ok = base.park(&why);
+          break;
+        case msg::MotionCommandKind::EMERGENCY_STOP:
+          base.emergency_stop();
+          break;
+        case msg::MotionCommandKind::RESET_FAULT:
+          ok = base.reset_fault(&why);
+          break;
       }
       st.last_motion_command_id(mc.id());
       st.last_motion_command_accepted(ok);
@@ -94,7 +93,7 @@ int run(cli::Args& args) {
       st.command_latency_ns(cmd_in.last_arrival_ns() - cmd.header().origin_stamp_ns());
     }
     service::fill_state(st, base.step(dt));  // 3
-    st.commands_received(received);  // 4
+    st.commands_received(received);          // 4
     st.header().seq(++seq);
     st.header().sample_time_s(st.command_sample_time_s());
     st.header().origin_stamp_ns(cmd.header().origin_stamp_ns());

@@ -30,8 +30,9 @@ int run(cli::Args& args) {
   rec.poll();
   rec.close();
   const auto& c = rec.counts();
-  std::printf("%s: motion %llu, pose %llu, command %llu, state %llu, phase %llu, param status %llu\n",
-              kName, c.motion, c.pose, c.command, c.state, c.phase, c.param_status);
+  std::printf(
+      "%s: motion %llu, pose %llu, command %llu, state %llu, phase %llu, param status %llu\n",
+      kName, c.motion, c.pose, c.command, c.state, c.phase, c.param_status);
   return 0;
 }
 

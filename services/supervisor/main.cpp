@@ -20,8 +20,10 @@ constexpr const char* kName = "motioncue-supervisor";
 int run(cli::Args& args) {
   const config::ParamSetFile set = config::load_param_set(args.get("--params"));
   bus::Participant part(service::participant_options(args, kName));
-  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(part, bus::topic::kParamTargets, "state");
-  bus::Writer<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> status_out(part, bus::topic::kSupervisorStatus, "state");
+  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
+      part, bus::topic::kParamTargets, "state");
+  bus::Writer<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> status_out(
+      part, bus::topic::kSupervisorStatus, "state");
 
   msg::ParamTargets targets;
   targets.header().seq(1);

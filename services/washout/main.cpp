@@ -38,10 +38,15 @@ int run(cli::Args& args) {
   unsigned long long target_revision = 0;
 
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(part, bus::topic::kAircraftMotion, "stream");
-  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(part, bus::topic::kParamTargets, "state");
-  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(part, bus::topic::kPlatformPose, "stream");
-  bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(part, bus::topic::kParamStatus, "state");
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
+      part, bus::topic::kAircraftMotion, "stream");
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
+      part, bus::topic::kParamTargets, "state");
+  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
+      part, bus::topic::kPlatformPose, "stream");
+  bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
+      part, bus::topic::kParamStatus, "state");
+  if (args.has("--realtime")) service::raise_loop_priority(kName);
   service::announce_ready(kName);
 
   msg::AircraftMotion m;
@@ -71,7 +76,8 @@ int run(cli::Args& args) {
           why = issues.front().name + ": " + issues.front().message;
         }
       }
-      if (!why.empty()) rejected = "revision " + std::to_string(targets.revision()) + " refused: " + why;
+      if (!why.empty())
+        rejected = "revision " + std::to_string(targets.revision()) + " refused: " + why;
       status_due = true;
     }
 
@@ -123,10 +129,11 @@ int run(cli::Args& args) {
       was_limiting = limiter.limiting();
     }
   }
-  std::printf("%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
-              "%d deadline misses\n",
-              kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), clamped,
-              out_of_order, motion_in.deadline_misses());
+  std::printf(
+      "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
+      "%d deadline misses\n",
+      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), clamped,
+      out_of_order, motion_in.deadline_misses());
   return 0;
 }
 
@@ -140,6 +147,7 @@ int main(int argc, char** argv) {
                  service::config_dir() + "/washout/AW4G.yaml")
             .option("--geometry", "FILE.yaml", "motion-base geometry (the pilot's head position)",
                     service::config_dir() + "/platform/default.yaml")
+            .flag("--realtime", "run the loop thread SCHED_FIFO (root)")
             .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500");
       },
       run);

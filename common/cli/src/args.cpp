@@ -91,12 +91,15 @@ void Args::apply_config_file(const std::string& path) {
     const auto o = opts_.find("--" + key);
     if (o == opts_.end() || key == "help" || key == "version" || key == "config")
       throw UsageError(path + ":" + line + ": " + key + ": unknown key");
-    if (!it->second.IsScalar()) throw UsageError(path + ":" + line + ": " + key + ": must be a single value");
+    if (!it->second.IsScalar())
+      throw UsageError(path + ":" + line + ": " + key + ": must be a single value");
     if (values_.count(o->first)) continue;  // the command line wins
     const std::string v = it->second.Scalar();
     if (o->second.is_flag) {
-      if (v == "true") values_[o->first] = "1";
-      else if (v != "false") throw UsageError(path + ":" + line + ": " + key + ": must be true or false");
+      if (v == "true")
+        values_[o->first] = "1";
+      else if (v != "false")
+        throw UsageError(path + ":" + line + ": " + key + ": must be true or false");
     } else {
       values_[o->first] = v;
     }

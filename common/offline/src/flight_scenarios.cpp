@@ -70,7 +70,8 @@ FlightTrack make_manoeuvre(const ManoeuvreSpec& m, double duration, double rate)
       info.attitude = Vec3(phi, 0, heading);
     } else {  // pushover-pullup: load factor 1 - d, then 1 + d, smoothly, 4 s each
       const double d = m.load_delta;
-      const double n_load = 1 - d * (smooth(t, 2, 2) - smooth(t, 6, 2)) + d * (smooth(t, 10, 2) - smooth(t, 14, 2));
+      const double n_load =
+          1 - d * (smooth(t, 2, 2) - smooth(t, 6, 2)) + d * (smooth(t, 10, 2) - smooth(t, 14, 2));
       s.f = Vec3(0, 0, -kGravity * n_load);
       s.w = Vec3(0, kGravity * (n_load - 1) / m.airspeed, 0);  // flight-path curvature
       info.attitude = Vec3(0, 0, 0);
@@ -83,7 +84,8 @@ FlightTrack make_manoeuvre(const ManoeuvreSpec& m, double duration, double rate)
 
 std::vector<Vec3> dryden_gusts(const TurbulenceSpec& s, std::size_t n, double dt) {
   // MIL-F-8785C low altitude (lengths in feet in the standard, here converted): L_w = h,
-  // L_u = L_v = h / (0.177 + 0.000823 h)^1.2; sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4.
+  // L_u = L_v = h / (0.177 + 0.000823 h)^1.2; sigma_u = sigma_v = sigma_w / (0.177 + 0.000823
+  // h)^0.4.
   const double h_ft = std::max(s.altitude, 3.0) / 0.3048;
   const double k = 0.177 + 0.000823 * h_ft;
   const double Lw = h_ft * 0.3048, Lu = h_ft / std::pow(k, 1.2) * 0.3048, Lv = Lu;
@@ -119,10 +121,13 @@ std::vector<Vec3> dryden_gusts(const TurbulenceSpec& s, std::size_t n, double dt
 namespace {
 
 // Adds the gusts' effect to a sample: lift change in heave, side force, and roll.
-void add_gust(const TurbulenceSpec& s, const Vec3& g, const Vec3& g_prev, double dt, AircraftSample& out) {
+void add_gust(const TurbulenceSpec& s, const Vec3& g, const Vec3& g_prev, double dt,
+              AircraftSample& out) {
   out.f[2] -= s.lift_response * g[2];  // an up-gust (w_g < 0, z down) pushes the aircraft up
   out.f[1] += s.side_response * g[1];
-  out.w[0] += s.roll_response * (g[1] - g_prev[1]) / dt;
+  out.w[0] += s.roll_response * g[1];  // the gust itself: its derivative carries white noise
+  (void)g_prev;
+  (void)dt;
   out.turbulence = s.intensity;
 }
 
@@ -139,7 +144,8 @@ FlightTrack make_approach(const ApproachSpec& a, double duration, double rate) {
     add_gust(a.turbulence, gusts[k], gusts[k == 0 ? 0 : k - 1], out.track.dt, s);
     InfoSample info;
     info.airspeed = a.turbulence.airspeed + gusts[k][0];
-    info.altitude = std::max(0.0, a.start_altitude - a.turbulence.airspeed * std::sin(a.glide_slope) * s.t);
+    info.altitude =
+        std::max(0.0, a.start_altitude - a.turbulence.airspeed * std::sin(a.glide_slope) * s.t);
     info.attitude = Vec3(0, 2 * kDegToRad, 0);
     out.track.samples.push_back(s);
     out.info.push_back(info);
@@ -180,10 +186,11 @@ FlightTrack make_touch_and_go(const TouchAndGoSpec& tg, double rate) {
       s.touchdown = t < t_td + 0.5;
       const double tau = t - t_td;
       // Gear compression: a damped 3 Hz oscillation whose first peak is the bump.
-      s.f[2] = -kGravity * (1 + tg.bump * std::exp(-3 * tau) * std::sin(2 * kPi * 3 * tau + 0.3) / std::sin(0.3 + 0.45));
+      s.f[2] = -kGravity * (1 + tg.bump * std::exp(-3 * tau) * std::sin(2 * kPi * 3 * tau + 0.3) /
+                                    std::sin(0.3 + 0.45));
       s.f[2] += rumble(rumble_rng);
       s.w[1] = -2 * kDegToRad * smooth_rate(t, t_td, 1.0);  // de-rotation onto the nose gear
-      s.f[0] = t < t_rot - 4 ? -1.5 : 2.5 * smooth(t, t_rot - 4, 1.0);  // brake, then power
+      s.f[0] = t < t_rot - 4 ? -1.5 : 2.5 * smooth(t, t_rot - 4, 1.0);      // brake, then power
       if (t >= t_rot) s.w[1] = 8 * kDegToRad * smooth_rate(t, t_rot, 3.0);  // rotation
       altitude = 0;
       info.attitude = Vec3(0, 8 * kDegToRad * smooth(t, t_rot, 3.0), 0);

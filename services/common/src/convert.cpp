@@ -27,7 +27,9 @@ namespace {
 void put(std::array<double, 3>& dst, const Vec3& v) {
   for (std::size_t i = 0; i < 3; ++i) dst[i] = v[static_cast<Eigen::Index>(i)];
 }
-Vec3 get(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+Vec3 get(const std::array<double, 3>& a) {
+  return {a[0], a[1], a[2]};
+}
 }  // namespace
 
 void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected) {
@@ -43,9 +45,12 @@ void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned l
   p.rejected_samples(rejected);
 }
 
-platform::Pose pose_of(const msg::PlatformPose& p) { return {get(p.position()), get(p.attitude())}; }
+platform::Pose pose_of(const msg::PlatformPose& p) {
+  return {get(p.position()), get(p.attitude())};
+}
 
-void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o, unsigned long long hard_clips) {
+void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
+                  unsigned long long hard_clips) {
   c.length(o.command.length);
   c.velocity(o.command.velocity);
   c.soft_mask(o.command.soft_mask);
@@ -57,7 +62,9 @@ void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o, un
   c.hard_clips(hard_clips);
 }
 
-platform::Lengths lengths_of(const msg::ActuatorCommand& c) { return c.length(); }
+platform::Lengths lengths_of(const msg::ActuatorCommand& c) {
+  return c.length();
+}
 
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b) {
   s.mode(static_cast<uint8_t>(b.mode));

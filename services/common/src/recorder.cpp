@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
@@ -44,8 +47,10 @@ struct Recorder::Impl {
         state_csv(dir + "/platform_state.csv"),
         phase_csv(dir + "/flight_phase.csv"),
         status_csv(dir + "/param_status.csv") {
-    motion_csv.header(cols({"fx", "fy", "fz", "p", "q", "r", "airspeed", "altitude", "roll", "pitch", "heading"}));
-    std::vector<std::string> pc{"sx", "sy", "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx", "wy", "wz"};
+    motion_csv.header(cols(
+        {"fx", "fy", "fz", "p", "q", "r", "airspeed", "altitude", "roll", "pitch", "heading"}));
+    std::vector<std::string> pc{"sx",  "sy",  "sz",  "roll", "pitch", "yaw",
+                                "fpx", "fpy", "fpz", "wx",   "wy",    "wz"};
     for (const char* a : {"x", "y", "z"})
       for (int i = 1; i <= 4; ++i) pc.push_back(std::string("P_") + a + std::to_string(i));
     pc.push_back("rejected");
@@ -80,10 +85,13 @@ Recorder::Recorder(bus::Participant& part, const std::string& out_dir) {
 Recorder::~Recorder() = default;
 
 int Recorder::matched_writers() const {
-  return impl_->motion.matched() + impl_->pose.matched() + impl_->command.matched() + impl_->state.matched();
+  return impl_->motion.matched() + impl_->pose.matched() + impl_->command.matched() +
+         impl_->state.matched();
 }
 
-bool Recorder::wait(std::chrono::nanoseconds timeout) { return impl_->motion.wait(timeout); }
+bool Recorder::wait(std::chrono::nanoseconds timeout) {
+  return impl_->motion.wait(timeout);
+}
 
 std::size_t Recorder::poll() {
   Impl& r = *impl_;
@@ -97,6 +105,9 @@ std::size_t Recorder::poll() {
     r.motion_csv.value(m.altitude_m());
     values(r.motion_csv, m.attitude());
     r.motion_csv.end_row();
+    stats_.t = m.header().sample_time_s();
+    stats_.altitude = m.altitude_m();
+    stats_.airspeed = m.airspeed_mps();
     ++counts_.motion, ++n;
   }
   msg::PlatformPose p;
@@ -109,6 +120,12 @@ std::size_t Recorder::poll() {
     values(r.pose_csv, p.adaptive_p());
     r.pose_csv.value(static_cast<double>(p.rejected_samples()));
     r.pose_csv.end_row();
+    for (std::size_t i = 0; i < 3; ++i) {
+      stats_.pose[i] = p.position()[i];
+      stats_.pose[3 + i] = p.attitude()[i];
+    }
+    for (int i = 0; i < 6; ++i)
+      stats_.max_abs[i] = std::max(stats_.max_abs[i], std::abs(stats_.pose[i]));
     ++counts_.pose, ++n;
   }
   msg::ActuatorCommand c;
@@ -120,6 +137,8 @@ std::size_t Recorder::poll() {
     r.command_csv.value(static_cast<unsigned>(c.fault()));
     r.command_csv.value(static_cast<double>(c.hard_clips()));
     r.command_csv.end_row();
+    if ((c.soft_mask() | c.rate_mask() | c.hard_mask()) != 0) ++stats_.limited_commands;
+    stats_.hard_clips = c.hard_clips();
     ++counts_.command, ++n;
   }
   msg::PlatformState s;
@@ -134,6 +153,11 @@ std::size_t Recorder::poll() {
     r.state_csv.value(static_cast<double>(s.command_seq()));
     r.state_csv.value(static_cast<double>(s.command_latency_ns()));
     r.state_csv.end_row();
+    stats_.mode = s.mode();
+    stats_.faults = s.faults();
+    stats_.commands_received = s.commands_received();
+    if (s.commands_received() > 0)
+      stats_.max_latency_ns = std::max<long long>(stats_.max_latency_ns, s.command_latency_ns());
     ++counts_.state, ++n;
   }
   msg::FlightPhase f;
@@ -159,7 +183,8 @@ std::size_t Recorder::poll() {
 
 void Recorder::close() {
   Impl& r = *impl_;
-  for (auto* w : {&r.motion_csv, &r.pose_csv, &r.command_csv, &r.state_csv, &r.phase_csv, &r.status_csv})
+  for (auto* w :
+       {&r.motion_csv, &r.pose_csv, &r.command_csv, &r.state_csv, &r.phase_csv, &r.status_csv})
     w->close();
 }
 

@@ -1,5 +1,8 @@
 #include "motioncue/service/service.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -49,6 +52,16 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     std::cerr << name << ": " << e.what() << "\n";
     return 1;
   }
+}
+
+void raise_loop_priority(const std::string& name, int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+    std::fprintf(stderr,
+                 "%s: --realtime: cannot use SCHED_FIFO (needs root or CAP_SYS_NICE); "
+                 "running at normal priority\n",
+                 name.c_str());
 }
 
 void announce_ready(const std::string& name) {

@@ -45,10 +45,10 @@ enum class Transport { kUdpLoopback, kShmLoopback, kLan };
 Transport parse_transport(const std::string& s);  // "udp", "shm", "lan"; throws otherwise
 
 struct ParticipantOptions {
-  int domain = 0;                 // 0..101
+  int domain = 0;  // 0..101
   Transport transport = Transport::kUdpLoopback;
-  std::string qos_file;           // the XML profiles file
-  std::string name;               // participant name, for tools
+  std::string qos_file;  // the XML profiles file
+  std::string name;      // participant name, for tools
 };
 
 class Participant {
@@ -76,13 +76,21 @@ class Writer {
   Writer(Participant& p, const std::string& topic_name, const std::string& profile) : p_(p) {
     w_ = p.publisher()->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
     if (w_ == nullptr)
-      throw std::runtime_error("cannot create writer on " + topic_name + " with profile " + profile);
+      throw std::runtime_error("cannot create writer on " + topic_name + " with profile " +
+                               profile);
   }
   ~Writer() { p_.publisher()->delete_datawriter(w_); }
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
   bool write(T& sample) { return w_->write(&sample); }
+  // Until every matched reader acknowledged everything written (reliable), or the timeout.
+  bool wait_for_acks(std::chrono::milliseconds timeout) {
+    const eprosima::fastrtps::Duration_t d(
+        static_cast<int32_t>(timeout.count() / 1000),
+        static_cast<uint32_t>((timeout.count() % 1000) * 1'000'000));
+    return w_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
+  }
   int matched() const {
     eprosima::fastdds::dds::PublicationMatchedStatus s;
     w_->get_publication_matched_status(s);
@@ -107,7 +115,8 @@ class Reader {
         p.topic<PubSubType>(topic_name), profile, stamp_arrivals ? &listener_ : nullptr,
         stamp_arrivals ? StatusMask::data_available() : StatusMask::none());
     if (r_ == nullptr)
-      throw std::runtime_error("cannot create reader on " + topic_name + " with profile " + profile);
+      throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
+                               profile);
     r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
     waitset_.attach_condition(r_->get_statuscondition());
   }
@@ -139,7 +148,9 @@ class Reader {
     r_->get_subscription_matched_status(s);
     return s.current_count;
   }
-  std::int64_t last_arrival_ns() const { return listener_.arrival_ns.load(std::memory_order_acquire); }
+  std::int64_t last_arrival_ns() const {
+    return listener_.arrival_ns.load(std::memory_order_acquire);
+  }
   int deadline_misses() const {
     eprosima::fastdds::dds::RequestedDeadlineMissedStatus s;
     r_->get_requested_deadline_missed_status(s);

@@ -20,7 +20,8 @@ void derive_header(msg::Header& h, const msg::Header& from, unsigned long long s
 washout::WashoutInput washout_input(const msg::AircraftMotion& m);
 void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected);
 platform::Pose pose_of(const msg::PlatformPose& p);
-void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o, unsigned long long hard_clips);
+void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
+                  unsigned long long hard_clips);
 platform::Lengths lengths_of(const msg::ActuatorCommand& c);
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b);
 

@@ -11,7 +11,21 @@ namespace motioncue::service {
 
 struct RecorderCounts {
   unsigned long long motion = 0, pose = 0, command = 0, state = 0, phase = 0, param_status = 0;
-  unsigned long long total() const { return motion + pose + command + state + phase + param_status; }
+  unsigned long long total() const {
+    return motion + pose + command + state + phase + param_status;
+  }
+};
+
+// What the recorded samples showed, for a launcher's progress line and summary.
+struct RecorderStats {
+  double t = 0;                         // s: latest aircraft sample time
+  double altitude = 0, airspeed = 0;    // m, m/s
+  double pose[6] = {0, 0, 0, 0, 0, 0};  // latest platform pose: m, rad
+  double max_abs[6] = {0, 0, 0, 0, 0, 0};
+  unsigned long long limited_commands = 0, hard_clips = 0, faults = 0;
+  unsigned long long commands_received = 0;  // by the platform
+  int mode = 0;
+  long long max_latency_ns = 0;
 };
 
 class Recorder {
@@ -26,12 +40,14 @@ class Recorder {
   bool wait(std::chrono::nanoseconds timeout);
   void close();  // flushes; throws on a write error
   const RecorderCounts& counts() const { return counts_; }
+  const RecorderStats& stats() const { return stats_; }
   int matched_writers() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RecorderCounts counts_;
+  RecorderStats stats_;
 };
 
 }  // namespace motioncue::service

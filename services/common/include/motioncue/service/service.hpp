@@ -22,6 +22,10 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                  const std::function<void(cli::Args&)>& declare,
                  const std::function<int(cli::Args&)>& run);
 
+// SCHED_FIFO for the calling (loop) thread, after the participant exists: Fast DDS threads
+// inherit the creator's class, so only the loop thread is raised. Warns and goes on without.
+void raise_loop_priority(const std::string& name, int priority = 80);
+
 // Printed once the service's DDS entities exist: tests and launchers wait for it.
 void announce_ready(const std::string& name);
 

@@ -1,0 +1,176 @@
+// motioncue-bench: end-to-end latency from an aircraft sample's publication to the platform's
+// receipt of the actuator command derived from it, through the three hops (washout,
+// actuators, platform: separate processes), at 500 Hz, over UDP loopback and shared memory.
+// Also each service's resident memory and CPU use while it runs.
+//
+// The bench is the flight model here: it publishes the samples itself (origin stamps), and
+// reads the latency of every command the platform took from the platform state.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "AircraftMotionPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "motioncue/offline/track.hpp"
+#include "motioncue/service/child_process.hpp"
+#include "motioncue/service/service.hpp"
+
+using namespace motioncue;
+
+namespace {
+
+constexpr const char* kName = "motioncue-bench";
+
+std::string own_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+  return p.substr(0, p.rfind('/'));
+}
+
+struct ProcUse {
+  double rss_mb = 0;
+  double cpu_s = 0;  // user + system
+};
+
+ProcUse proc_use(pid_t pid) {
+  ProcUse u;
+  std::ifstream st("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(st, line);)
+    if (line.rfind("VmRSS:", 0) == 0) u.rss_mb = std::stod(line.substr(6)) / 1024.0;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string s((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  std::istringstream is(s.substr(s.rfind(')') + 2));
+  std::string f;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && is >> f; ++i) {
+    if (i == 14) utime = std::stod(f);
+    if (i == 15) stime = std::stod(f);
+  }
+  u.cpu_s = (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  return u;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(std::ceil(p / 100.0 * static_cast<double>(v.size()))) - 1;
+  return v[std::min(k, v.size() - 1)];
+}
+
+void run_transport(const cli::Args& args, const std::string& transport, int domain, double seconds,
+                   double rate) {
+  const std::string bin = own_dir();
+  const std::vector<std::string> common{
+      "--domain", std::to_string(domain), "--transport", transport, "--qos", args.get("--qos")};
+  std::vector<std::unique_ptr<service::Child>> procs;
+  const char* names[3] = {"platform", "actuators", "washout"};
+  for (const char* svc : names) {
+    std::vector<std::string> argv{bin + "/motioncue-" + svc};
+    argv.insert(argv.end(), common.begin(), common.end());
+    if (std::string(svc) == "platform") argv.push_back("--engage");
+    if (args.has("--realtime")) argv.push_back("--realtime");
+    procs.push_back(std::make_unique<service::Child>(
+        argv, "/tmp/motioncue-bench-" + std::string(svc) + ".log"));
+    if (!procs.back()->wait_for(std::string("motioncue-") + svc + ": ready",
+                                std::chrono::seconds(20)))
+      throw std::runtime_error(std::string(svc) + " did not start: " + procs.back()->output());
+  }
+
+  bus::ParticipantOptions po;
+  po.domain = domain;
+  po.transport = bus::parse_transport(transport);
+  po.qos_file = args.get("--qos");
+  bus::Participant part(po);
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
+      part, bus::topic::kAircraftMotion, "stream");
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
+      part, bus::topic::kPlatformState, "stream");
+  const std::int64_t give_up = bus::monotonic_ns() + 20'000'000'000;
+  while (out.matched() < 1 || state.matched() < 1) {
+    if (bus::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
+    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+  }
+  // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
+  msg::PlatformState st;
+  while (st.mode() != 2 && bus::monotonic_ns() < give_up) {
+    while (state.take(st)) {
+    }
+    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+  }
+
+  const offline::Track track = offline::make_scenario("uncoordinated-roll", rate);
+  const auto period = static_cast<std::int64_t>(1e9 / rate);
+  const auto n = static_cast<std::size_t>(seconds * rate);
+  std::map<unsigned long long, double> latency_us;  // by command seq: each command once
+  std::vector<ProcUse> use0;
+  for (auto& p : procs) use0.push_back(proc_use(p->pid()));
+  msg::AircraftMotion m;
+  std::int64_t deadline = bus::monotonic_ns();
+  const std::int64_t t_start = deadline;
+  for (std::size_t k = 0; k < n && !bus::stop_requested(); ++k) {
+    bus::sleep_until_ns(deadline);
+    const auto& s = track.samples[k % track.samples.size()];
+    const std::int64_t now = bus::monotonic_ns();
+    m.header().seq(k + 1);
+    m.header().sample_time_s(static_cast<double>(k) / rate);
+    m.header().origin_stamp_ns(now);
+    m.header().stamp_ns(now);
+    for (std::size_t i = 0; i < 3; ++i) {
+      m.specific_force()[i] = s.f[static_cast<Eigen::Index>(i)];
+      m.body_rate()[i] = s.w[static_cast<Eigen::Index>(i)];
+    }
+    out.write(m);
+    while (state.take(st))
+      if (st.commands_received() > 0)
+        latency_us[st.command_seq()] = static_cast<double>(st.command_latency_ns()) / 1e3;
+    deadline += period;
+  }
+  const double wall = static_cast<double>(bus::monotonic_ns() - t_start) / 1e9;
+  bus::sleep_until_ns(bus::monotonic_ns() + 50'000'000);
+  while (state.take(st))
+    latency_us[st.command_seq()] = static_cast<double>(st.command_latency_ns()) / 1e3;
+
+  std::vector<double> v;
+  for (const auto& [seq, us] : latency_us) v.push_back(us);
+  std::printf("%s over %s: %zu samples at %.0f Hz, %zu commands seen at the platform\n", kName,
+              transport == "udp" ? "UDP loopback" : "shared memory", n, rate, v.size());
+  std::printf("  latency  p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n",
+              percentile(v, 50), percentile(v, 99), percentile(v, 99.9),
+              v.empty() ? NAN : *std::max_element(v.begin(), v.end()));
+  for (std::size_t i = 0; i < procs.size(); ++i) {
+    const ProcUse u = proc_use(procs[i]->pid());
+    std::printf("  motioncue-%-10s resident %5.1f MB   cpu %5.2f %% of a core\n", names[i],
+                u.rss_mb, 100.0 * (u.cpu_s - use0[i].cpu_s) / wall);
+  }
+  for (auto it = procs.rbegin(); it != procs.rend(); ++it) (*it)->stop();
+}
+
+int run(cli::Args& args) {
+  const double seconds = args.get_double("--seconds"), rate = args.get_double("--rate");
+  if (!(seconds > 0) || !(rate > 0)) throw cli::UsageError("--seconds and --rate must be > 0");
+  const int domain = static_cast<int>(args.get_int("--domain", 0, 100));
+  const std::string which = args.get("--transports");
+  if (which == "udp" || which == "both") run_transport(args, "udp", domain, seconds, rate);
+  if (which == "shm" || which == "both") run_transport(args, "shm", domain + 1, seconds, rate);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return service::service_main(
+      argc, argv, kName, "End-to-end latency of the three hops, and each service's memory and CPU.",
+      [](cli::Args& a) {
+        a.option("--seconds", "S", "how long to measure per transport", "20")
+            .option("--rate", "HZ", "aircraft sample rate", "500")
+            .option("--transports", "udp|shm|both", "which transports to measure", "both")
+            .flag("--realtime", "run the services' loop threads SCHED_FIFO (root)");
+      },
+      run);
+}

@@ -1,0 +1,7 @@
+# Multi-process tests on loopback: each test its own DDS domain, readiness waits, timeouts, and
+# every child stopped even when a test fails.
+add_executable(test_suite test_suite.cpp)
+target_link_libraries(test_suite PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_suite motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-supervisor motioncue-record motioncue-offline)
+gtest_discover_tests(test_suite DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

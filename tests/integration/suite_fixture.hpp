@@ -1,0 +1,79 @@
+// Starting the suite's processes for a test: one DDS domain per test, logs and recordings in a
+// fresh directory, readiness by the services' "ready" lines, and every child stopped at the
+// end (the Child destructor kills whatever is still running, even when an assertion failed).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+
+#include "motioncue/service/child_process.hpp"
+#include "run_command.hpp"
+
+namespace motioncue::test {
+
+using service::Child;
+
+class Suite {
+ public:
+  Suite(int domain, const std::string& name) : domain_(domain) {
+    dir_ = ::testing::TempDir() + "/motioncue_" + name + "_" + std::to_string(::getpid());
+    run_command("rm -rf " + dir_);
+    ::mkdir(dir_.c_str(), 0755);
+  }
+  ~Suite() { stop_all(); }
+
+  const std::string& dir() const { return dir_; }
+  int domain() const { return domain_; }
+
+  Child& start(const std::string& service, std::vector<std::string> args,
+               const std::string& tag = "") {
+    std::vector<std::string> argv{bin("motioncue-" + service), "--domain", std::to_string(domain_)};
+    argv.insert(argv.end(), args.begin(), args.end());
+    const std::string log = dir_ + "/" + service + tag + "_" + std::to_string(++started_) + ".log";
+    procs_.push_back(std::make_unique<Child>(argv, log));
+    return *procs_.back();
+  }
+  // Starts and waits for the service's ready line.
+  Child& start_ready(const std::string& service, std::vector<std::string> args) {
+    Child& c = start(service, std::move(args));
+    EXPECT_TRUE(c.wait_for("motioncue-" + service + ": ready", std::chrono::seconds(20)))
+        << service << " did not become ready:\n"
+        << c.output();
+    return c;
+  }
+  void stop_all() {
+    for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) (*it)->stop();
+  }
+
+  // A short aircraft track (CSV) and a scenario file replaying it: every axis busy, 4 s.
+  std::string short_scenario(double seconds = 4.0) {
+    const std::string csv = dir_ + "/track.csv", yaml = dir_ + "/scenario.yaml";
+    std::ofstream f(csv);
+    f << "t,fx,fy,fz,p,q,r,on_ground,touchdown,turbulence\n";
+    f.precision(17);
+    const int n = static_cast<int>(seconds * 500);
+    for (int k = 0; k <= n; ++k) {
+      const double t = k / 500.0;
+      const double pulse = t >= 0.5 && t < 1.5 ? 1.5 : (t >= 1.5 && t < 2.5 ? -1.5 : 0.0);
+      f << t << "," << pulse << "," << 0.8 * std::sin(2.1 * t) << ","
+        << -9.80665 + 0.6 * std::sin(3.3 * t) << "," << 0.1 * std::sin(1.7 * t) << ","
+        << 0.05 * std::sin(2.3 * t) << "," << 0.04 * std::sin(0.9 * t) << "," << (t > 3 ? 1 : 0)
+        << "," << (t > 3 && t < 3.5 ? 1 : 0) << ",0\n";
+    }
+    std::ofstream y(yaml);
+    y << "name: test-track\ntype: csv\nfile: track.csv\n";
+    return yaml;
+  }
+
+ private:
+  int domain_;
+  std::string dir_;
+  int started_ = 0;
+  std::vector<std::unique_ptr<Child>> procs_;
+};
+
+}  // namespace motioncue::test

@@ -1,0 +1,249 @@
+// Multi-process tests of the distributed suite on loopback UDP. Each test has its own domain.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "ControlPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "config_files.hpp"
+#include "csv_table.hpp"
+#include "motioncue/service/service.hpp"
+#include "suite_fixture.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
+const std::string kGeometry = kConfigs + "/platform/default.yaml";
+
+std::string qos() {
+  return kConfigs + "/qos/motioncue.xml";
+}
+
+void start_chain(Suite& s, const std::string& params = "AW4G") {
+  s.start_ready("supervisor", {"--params", washout_config(params)});
+  s.start_ready("platform", {"--engage"});
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config(params)});
+}
+
+TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
+  Suite s(21, "delivers");
+  start_chain(s);
+  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
+  Child& flight = s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "2"});
+  ASSERT_TRUE(flight.wait_exit(std::chrono::seconds(60))) << flight.output();
+  EXPECT_EQ(flight.exit_code(), 0) << flight.output();
+  EXPECT_NE(flight.output().find("published 2001 samples"), std::string::npos) << flight.output();
+  s.stop_all();  // the platform stops publishing, so the recorder goes idle and ends
+  ASSERT_TRUE(rec.wait_exit(std::chrono::seconds(20)));
+  const Table motion = read_table(s.dir() + "/rec/aircraft_motion.csv");
+  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
+  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
+  const Table state = read_table(s.dir() + "/rec/platform_state.csv");
+  EXPECT_EQ(motion.rows, 2001u);
+  EXPECT_EQ(pose.rows, 2001u);
+  EXPECT_EQ(cmd.rows, 2001u);
+  // The platform engaged, then followed commands derived from this scenario's samples.
+  double max_received = 0, engaged_rows = 0;
+  for (std::size_t i = 0; i < state.rows; ++i) {
+    max_received = std::max(max_received, state["commands_received"][i]);
+    if (state["mode"][i] == 2) ++engaged_rows;
+  }
+  EXPECT_GT(max_received, 0.9 * 2001) << "the platform took too few commands";
+  EXPECT_GT(engaged_rows, 1000);
+  for (std::size_t i = 0; i < state.rows; ++i)
+    for (int a = 1; a <= 6; ++a) ASSERT_TRUE(std::isfinite(state["m" + std::to_string(a)][i]));
+}
+
+TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
+  Suite s(22, "equivalence");
+  start_chain(s);
+  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
+  const std::string dumped = s.dir() + "/dumped.csv";
+  Child& flight = s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "2",
+                                     "--dump-track", dumped});
+  ASSERT_TRUE(flight.wait_exit(std::chrono::seconds(60))) << flight.output();
+  s.stop_all();
+  ASSERT_TRUE(rec.wait_exit(std::chrono::seconds(20)));
+
+  const std::string off = s.dir() + "/offline.csv";
+  const auto r =
+      run_command(bin("offline/motioncue-offline") + " --input " + dumped + " --params " +
+                  washout_config("AW4G") + " --geometry " + kGeometry + " --output " + off);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Table o = read_table(off);
+  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
+  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
+  ASSERT_EQ(pose.rows, o.rows) << "a sample was lost: the comparison needs them all";
+  ASSERT_EQ(cmd.rows, o.rows);
+  double worst_pose = 0, worst_len = 0;
+  for (std::size_t i = 0; i < pose.rows; ++i) {
+    const auto k = static_cast<std::size_t>(pose["seq"][i]) - 1;
+    ASSERT_EQ(pose["t"][i], o["t"][k]);
+    for (const char* c :
+         {"sx", "sy", "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "P_x1", "P_y4", "P_z1"})
+      worst_pose = std::max(worst_pose, std::abs(pose[c][i] - o[c][k]));
+    const auto j = static_cast<std::size_t>(cmd["seq"][i]) - 1;
+    for (int a = 1; a <= 6; ++a) {
+      const std::string l = "l" + std::to_string(a);
+      worst_len = std::max(worst_len, std::abs(cmd[l][i] - o[l][j]));
+    }
+    ASSERT_EQ(cmd["limited"][i], o["limited"][j]);
+  }
+  EXPECT_LT(worst_pose, 1e-9);
+  EXPECT_LT(worst_len, 1e-9);
+}
+
+// The test's own DDS view: platform state in, motion commands out.
+class Instructor {
+ public:
+  explicit Instructor(int domain)
+      : part_([&] {
+          bus::ParticipantOptions o;
+          o.domain = domain;
+          o.qos_file = qos();
+          o.name = "test-instructor";
+          return o;
+        }()),
+        state_(part_, bus::topic::kPlatformState, "stream"),
+        cmd_(part_, bus::topic::kMotionCommand, "command") {}
+
+  // Latest platform state within `timeout` that satisfies `pred`.
+  bool wait_state(const std::function<bool(const msg::PlatformState&)>& pred,
+                  std::chrono::seconds timeout, msg::PlatformState* out = nullptr) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    msg::PlatformState s;
+    while (std::chrono::steady_clock::now() < end) {
+      while (state_.take(s)) {
+        history_.push_back(s);
+        if (pred(s)) {
+          if (out) *out = s;
+          return true;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  }
+  void command(msg::MotionCommandKind kind) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (cmd_.matched() < 1 && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    msg::MotionCommand c;
+    c.id(++id_);
+    c.kind(kind);
+    c.source("test");
+    cmd_.write(c);
+  }
+  const std::vector<msg::PlatformState>& history() const { return history_; }
+
+ private:
+  bus::Participant part_;
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+  bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> cmd_;
+  std::vector<msg::PlatformState> history_;
+  unsigned long long id_ = 0;
+};
+
+const auto kEngaged = [](const msg::PlatformState& s) { return s.mode() == 2; };
+
+// Kill -9 one stage mid-scenario: the platform settles on its own without a step and nothing
+// non-finite reaches it; restart the stage and the suite resumes.
+void kill_and_restart(int domain, const std::string& victim) {
+  Suite s(domain, "kill_" + victim);
+  Instructor ins(domain);
+  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  s.start_ready("platform", {"--engage"});
+  Child* actuators = &s.start_ready("actuators", {});
+  Child* washout = &s.start_ready("washout", {"--params", washout_config("AW4G")});
+  s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "1", "--repeat"});
+
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 200; },
+      std::chrono::seconds(30), &st))
+      << "the suite never ran";
+  (victim == "washout" ? washout : actuators)->kill9();
+
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
+                             std::chrono::seconds(5), &st))
+      << "the platform did not notice";
+  EXPECT_EQ(st.fault(), "actuator commands stopped");
+  // Settled and parked, on its own.
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) {
+        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+      },
+      std::chrono::seconds(60)));
+
+  // No step and nothing non-finite in what the base was given, all the way.
+  const auto& h = ins.history();
+  const double vmax = 0.5;  // m/s: the default geometry's command speed limit
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const double dt =
+        static_cast<double>(h[i].header().stamp_ns() - h[i - 1].header().stamp_ns()) * 1e-9;
+    const auto ticks = static_cast<double>(h[i].header().seq() - h[i - 1].header().seq());
+    for (std::size_t a = 0; a < 6; ++a) {
+      ASSERT_TRUE(std::isfinite(h[i].setpoint()[a]) && std::isfinite(h[i].measured()[a]));
+      ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),
+                vmax * 1e-3 * ticks * (1 + 1e-9) + 1e-12)
+          << "setpoint step at state " << i << " (dt " << dt << ")";
+    }
+  }
+
+  // Restart the killed stage; the instructor resets the fault and engages: the suite resumes.
+  if (victim == "washout")
+    s.start_ready("washout", {"--params", washout_config("AW4G")});
+  else
+    s.start_ready("actuators", {});
+  ins.command(msg::MotionCommandKind::RESET_FAULT);
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
+                             std::chrono::seconds(10)));
+  ins.command(msg::MotionCommandKind::ENGAGE);
+  const unsigned long long before = st.commands_received();
+  ASSERT_TRUE(ins.wait_state(
+      [before](const msg::PlatformState& x) {
+        return x.mode() == 2 && x.commands_received() > before + 500;
+      },
+      std::chrono::seconds(60)))
+      << "the suite did not resume";
+}
+
+TEST(Suite, KillingTheWashoutSettlesThePlatformAndARestartResumes) {
+  kill_and_restart(23, "washout");
+}
+TEST(Suite, KillingTheActuatorsSettlesThePlatformAndARestartResumes) {
+  kill_and_restart(24, "actuators");
+}
+
+TEST(Suite, ServicesRefuseBadConfigurationWithAClearMessage) {
+  Suite s(25, "badconfig");
+  Child& w = s.start("washout", {"--params", "/nonexistent.yaml"});
+  ASSERT_TRUE(w.wait_exit(std::chrono::seconds(20)));
+  EXPECT_EQ(w.exit_code(), 1);
+  EXPECT_NE(w.output().find("motioncue-washout: /nonexistent.yaml: cannot open file"),
+            std::string::npos)
+      << w.output();
+  Child& p = s.start("platform", {"--rate", "5"});
+  ASSERT_TRUE(p.wait_exit(std::chrono::seconds(20)));
+  EXPECT_EQ(p.exit_code(), 2);
+  Child& d = s.start("flight", {"--domain", "500"});
+  ASSERT_TRUE(d.wait_exit(std::chrono::seconds(20)));
+  EXPECT_NE(d.exit_code(), 0);
+  const std::string cfg = s.dir() + "/bad.yaml";
+  std::ofstream(cfg) << "rate: 500\nspeed: 3\n";
+  Child& c = s.start("actuators", {"--config", cfg});
+  ASSERT_TRUE(c.wait_exit(std::chrono::seconds(20)));
+  EXPECT_EQ(c.exit_code(), 2);
+  EXPECT_NE(c.output().find(cfg + ":2: speed: unknown key"), std::string::npos) << c.output();
+  for (const char* svc : {"flight", "washout", "actuators", "platform", "supervisor", "record"}) {
+    const auto h = run_command(bin(std::string("motioncue-") + svc) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << svc;
+    EXPECT_NE(h.output.find("--domain N"), std::string::npos) << svc;
+    EXPECT_EQ(run_command(bin(std::string("motioncue-") + svc) + " --version").exit_code, 0);
+  }
+}
+
+}  // namespace
+}  // namespace motioncue::test
