@@ -1,7 +1,8 @@
 // motioncue-record: topics to CSV, one file per topic.
 //
 // Loop: wait (at most 50 ms) for samples, take and write everything available; stop on
-// SIGINT/SIGTERM, after --duration, or --idle seconds after the last sample.
+// SIGINT/SIGTERM, after --duration, or --idle seconds after the chain's streams (aircraft
+// motion, pose, actuator command) stopped.
 #include <cstdio>
 
 #include "motioncue/service/recorder.hpp"
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
       [](cli::Args& a) {
         a.option("--out", "DIR", "directory for the CSV files", "recording")
             .option("--duration", "S", "stop after S seconds (0: no limit)", "0")
-            .option("--idle", "S", "stop S seconds after the last sample (0: never)", "0");
+            .option("--idle", "S", "stop S seconds after the chain's streams stopped (0: never)",
+                    "0");
       },
       run);
 }

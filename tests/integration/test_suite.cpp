@@ -20,81 +20,6 @@ std::string qos() {
   return kConfigs + "/qos/motioncue.xml";
 }
 
-void start_chain(Suite& s, const std::string& params = "AW4G") {
-  s.start_ready("supervisor", {"--params", washout_config(params)});
-  s.start_ready("platform", {"--engage"});
-  s.start_ready("actuators", {});
-  s.start_ready("washout", {"--params", washout_config(params)});
-}
-
-TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
-  Suite s(21, "delivers");
-  start_chain(s);
-  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
-  Child& flight = s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "2"});
-  ASSERT_TRUE(flight.wait_exit(std::chrono::seconds(60))) << flight.output();
-  EXPECT_EQ(flight.exit_code(), 0) << flight.output();
-  EXPECT_NE(flight.output().find("published 2001 samples"), std::string::npos) << flight.output();
-  s.stop_all();  // the platform stops publishing, so the recorder goes idle and ends
-  ASSERT_TRUE(rec.wait_exit(std::chrono::seconds(20)));
-  const Table motion = read_table(s.dir() + "/rec/aircraft_motion.csv");
-  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
-  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
-  const Table state = read_table(s.dir() + "/rec/platform_state.csv");
-  EXPECT_EQ(motion.rows, 2001u);
-  EXPECT_EQ(pose.rows, 2001u);
-  EXPECT_EQ(cmd.rows, 2001u);
-  // The platform engaged, then followed commands derived from this scenario's samples.
-  double max_received = 0, engaged_rows = 0;
-  for (std::size_t i = 0; i < state.rows; ++i) {
-    max_received = std::max(max_received, state["commands_received"][i]);
-    if (state["mode"][i] == 2) ++engaged_rows;
-  }
-  EXPECT_GT(max_received, 0.9 * 2001) << "the platform took too few commands";
-  EXPECT_GT(engaged_rows, 1000);
-  for (std::size_t i = 0; i < state.rows; ++i)
-    for (int a = 1; a <= 6; ++a) ASSERT_TRUE(std::isfinite(state["m" + std::to_string(a)][i]));
-}
-
-TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
-  Suite s(22, "equivalence");
-  start_chain(s);
-  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
-  const std::string dumped = s.dir() + "/dumped.csv";
-  Child& flight = s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "2",
-                                     "--dump-track", dumped});
-  ASSERT_TRUE(flight.wait_exit(std::chrono::seconds(60))) << flight.output();
-  s.stop_all();
-  ASSERT_TRUE(rec.wait_exit(std::chrono::seconds(20)));
-
-  const std::string off = s.dir() + "/offline.csv";
-  const auto r =
-      run_command(bin("offline/motioncue-offline") + " --input " + dumped + " --params " +
-                  washout_config("AW4G") + " --geometry " + kGeometry + " --output " + off);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const Table o = read_table(off);
-  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
-  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
-  ASSERT_EQ(pose.rows, o.rows) << "a sample was lost: the comparison needs them all";
-  ASSERT_EQ(cmd.rows, o.rows);
-  double worst_pose = 0, worst_len = 0;
-  for (std::size_t i = 0; i < pose.rows; ++i) {
-    const auto k = static_cast<std::size_t>(pose["seq"][i]) - 1;
-    ASSERT_EQ(pose["t"][i], o["t"][k]);
-    for (const char* c :
-         {"sx", "sy", "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "P_x1", "P_y4", "P_z1"})
-      worst_pose = std::max(worst_pose, std::abs(pose[c][i] - o[c][k]));
-    const auto j = static_cast<std::size_t>(cmd["seq"][i]) - 1;
-    for (int a = 1; a <= 6; ++a) {
-      const std::string l = "l" + std::to_string(a);
-      worst_len = std::max(worst_len, std::abs(cmd[l][i] - o[l][j]));
-    }
-    ASSERT_EQ(cmd["limited"][i], o["limited"][j]);
-  }
-  EXPECT_LT(worst_pose, 1e-9);
-  EXPECT_LT(worst_len, 1e-9);
-}
-
 // The test's own DDS view: platform state in, motion commands out.
 class Instructor {
  public:
@@ -145,6 +70,89 @@ class Instructor {
   std::vector<msg::PlatformState> history_;
   unsigned long long id_ = 0;
 };
+
+void start_chain(Suite& s, const std::string& params = "AW4G") {
+  s.start_ready("supervisor", {"--params", washout_config(params)});
+  s.start_ready("platform", {"--engage"});
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config(params)});
+}
+
+// Starts the chain and the recorder, waits until the base is engaged, flies the short
+// scenario, and lets the recorder end by itself once the chain's streams stopped.
+void fly_recorded(Suite& s, Instructor& ins, const std::vector<std::string>& flight_extra = {}) {
+  start_chain(s);
+  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 2; },
+                             std::chrono::seconds(30)))
+      << "the platform did not engage";
+  std::vector<std::string> args{"--scenario", s.short_scenario(), "--wait-subscribers", "2"};
+  args.insert(args.end(), flight_extra.begin(), flight_extra.end());
+  Child& flight = s.start("flight", args);
+  ASSERT_TRUE(flight.wait_exit(std::chrono::seconds(60))) << flight.output();
+  EXPECT_EQ(flight.exit_code(), 0) << flight.output();
+  EXPECT_NE(flight.output().find("published 2001 samples"), std::string::npos) << flight.output();
+  ASSERT_TRUE(rec.wait_exit(std::chrono::seconds(30))) << "the recorder did not go idle";
+  s.stop_all();
+}
+
+TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
+  Suite s(21, "delivers");
+  Instructor ins(21);
+  ASSERT_NO_FATAL_FAILURE(fly_recorded(s, ins));
+  const Table motion = read_table(s.dir() + "/rec/aircraft_motion.csv");
+  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
+  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
+  const Table state = read_table(s.dir() + "/rec/platform_state.csv");
+  EXPECT_EQ(motion.rows, 2001u);
+  EXPECT_EQ(pose.rows, 2001u);
+  EXPECT_EQ(cmd.rows, 2001u);
+  // The engaged platform followed the commands of this scenario, to the last one. (Its servo
+  // loop takes the newest command each tick, so it need not see every one.)
+  double last_seq = 0, received = 0;
+  for (std::size_t i = 0; i < state.rows; ++i) {
+    last_seq = std::max(last_seq, state["command_seq"][i]);
+    received = std::max(received, state["commands_received"][i]);
+  }
+  EXPECT_EQ(last_seq, 2001);
+  EXPECT_GT(received, 0.5 * 2001);
+  for (std::size_t i = 0; i < state.rows; ++i)
+    for (int a = 1; a <= 6; ++a) ASSERT_TRUE(std::isfinite(state["m" + std::to_string(a)][i]));
+}
+
+TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
+  Suite s(22, "equivalence");
+  Instructor ins(22);
+  const std::string dumped = s.dir() + "/dumped.csv";
+  ASSERT_NO_FATAL_FAILURE(fly_recorded(s, ins, {"--dump-track", dumped}));
+
+  const std::string off = s.dir() + "/offline.csv";
+  const auto r =
+      run_command(bin("offline/motioncue-offline") + " --input " + dumped + " --params " +
+                  washout_config("AW4G") + " --geometry " + kGeometry + " --output " + off);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Table o = read_table(off);
+  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
+  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
+  ASSERT_EQ(pose.rows, o.rows) << "a sample was lost: the comparison needs them all";
+  ASSERT_EQ(cmd.rows, o.rows);
+  double worst_pose = 0, worst_len = 0;
+  for (std::size_t i = 0; i < pose.rows; ++i) {
+    const auto k = static_cast<std::size_t>(pose["seq"][i]) - 1;
+    ASSERT_EQ(pose["t"][i], o["t"][k]);
+    for (const char* c :
+         {"sx", "sy", "sz", "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "P_x1", "P_y4", "P_z1"})
+      worst_pose = std::max(worst_pose, std::abs(pose[c][i] - o[c][k]));
+    const auto j = static_cast<std::size_t>(cmd["seq"][i]) - 1;
+    for (int a = 1; a <= 6; ++a) {
+      const std::string l = "l" + std::to_string(a);
+      worst_len = std::max(worst_len, std::abs(cmd[l][i] - o[l][j]));
+    }
+    ASSERT_EQ(cmd["limited"][i], o["limited"][j]);
+  }
+  EXPECT_LT(worst_pose, 1e-9);
+  EXPECT_LT(worst_len, 1e-9);
+}
 
 const auto kEngaged = [](const msg::PlatformState& s) { return s.mode() == 2; };
 

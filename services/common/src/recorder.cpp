@@ -158,7 +158,7 @@ std::size_t Recorder::poll() {
     stats_.commands_received = s.commands_received();
     if (s.commands_received() > 0)
       stats_.max_latency_ns = std::max<long long>(stats_.max_latency_ns, s.command_latency_ns());
-    ++counts_.state, ++n;
+    ++counts_.state;
   }
   msg::FlightPhase f;
   while (r.phase.take(f)) {
@@ -167,7 +167,7 @@ std::size_t Recorder::poll() {
     r.phase_csv.value(static_cast<unsigned>(f.touchdown()));
     r.phase_csv.value(f.turbulence_level());
     r.phase_csv.end_row();
-    ++counts_.phase, ++n;
+    ++counts_.phase;
   }
   msg::ParamStatus ps;
   while (r.status.take(ps)) {
@@ -176,7 +176,7 @@ std::size_t Recorder::poll() {
     r.status_csv.value(static_cast<unsigned>(ps.rate_limiting()));
     r.status_csv.value(static_cast<unsigned>(ps.limited().size()));
     r.status_csv.end_row();
-    ++counts_.param_status, ++n;
+    ++counts_.param_status;
   }
   return n;
 }

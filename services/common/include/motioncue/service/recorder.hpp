@@ -34,7 +34,9 @@ class Recorder {
   // flight_phase,param_status}.csv.
   Recorder(bus::Participant& part, const std::string& out_dir);
   ~Recorder();
-  // Takes everything available and writes it; returns how many samples were written.
+  // Takes everything available and writes it; returns how many samples of the chain's streams
+  // (aircraft motion, pose, actuator command) were written: the platform's state flows on its
+  // own and does not count as activity.
   std::size_t poll();
   // Blocks up to `timeout` for any stream sample.
   bool wait(std::chrono::nanoseconds timeout);
