@@ -1,6 +1,7 @@
 # Algorithm libraries (plain C++ and Eigen: no DDS, no clocks, no file I/O)
 add_subdirectory(math)
 add_subdirectory(washout)
+add_subdirectory(supervisor)
 add_subdirectory(platform)
 # Support libraries (configuration files, CSV, scenarios)
 add_subdirectory(cli)

@@ -1,14 +1,21 @@
 // motioncue-supervisor: owns the washout's target parameter set.
 //
-// At start: load the set from --params and publish it as the target (reliable, transient
-// local, so a washout that starts later gets it). Then a slow tick: the supervisor status
-// every second.
+// At start: the set (and schedule) from --pilot's profile, or from --params / --schedule;
+// published as the target (reliable, transient local: a washout that starts later gets it).
+// Then each cycle (20 ms):
+//  1. parameter requests (one parameter or a whole set): validated as a set, applied whole
+//     (new revision published) or refused; either way acked in the status with a reason;
+//  2. flight phase flags: the schedule may switch the target set;
+//  3. the status, on every change and every second.
+// The washout ramps every change through eq. (5): nothing here steps the motion.
 #include <cstdio>
 
+#include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
-#include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/config/supervisor_yaml.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/supervisor/supervisor.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 using namespace motioncue;
@@ -17,32 +24,101 @@ namespace {
 
 constexpr const char* kName = "motioncue-supervisor";
 
+// A whole set from a request (file units, as in a set file) into SI.
+bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std::string* why) {
+  std::vector<msg::Param> si = r.params();
+  for (auto& p : si) {
+    const auto* spec = washout::ParamSchema::instance().find(p.name());
+    if (spec != nullptr) p.value(p.value() * spec->to_si);
+  }
+  out.name = r.set_name();
+  return service::params_from(si, r.cost_order(), out.params, why);
+}
+
 int run(cli::Args& args) {
-  const config::ParamSetFile set = config::load_param_set(args.get("--params"));
+  const double rate = args.get_double("--rate");
+  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  std::string params_path = args.get("--params"), schedule_path, pilot = "none";
+  if (args.has("--pilot")) {
+    const config::PilotProfile prof =
+        config::load_pilot(service::config_dir() + "/pilots/" + args.get("--pilot") + ".yaml");
+    pilot = prof.pilot;
+    params_path = prof.params;
+    schedule_path = prof.schedule;
+  }
+  if (args.has("--params")) params_path = args.get("--params");
+  if (args.has("--schedule")) schedule_path = args.get("--schedule");
+  const config::ParamSetFile initial = config::load_param_set(params_path, 1.0 / rate);
+  std::optional<supervisor::Schedule> schedule;
+  if (!schedule_path.empty()) schedule = config::load_schedule(schedule_path, 1.0 / rate);
+  supervisor::Supervisor sup({initial.configuration, initial.params}, 1.0 / rate, schedule);
+
   bus::Participant part(service::participant_options(args, kName));
+  bus::Reader<msg::ParamRequest, msg::ParamRequestPubSubType> requests(
+      part, bus::topic::kParamRequest, "command");
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phases(part, bus::topic::kFlightPhase,
+                                                                   "state");
   bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
       part, bus::topic::kParamTargets, "state");
   bus::Writer<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> status_out(
       part, bus::topic::kSupervisorStatus, "state");
 
   msg::ParamTargets targets;
-  targets.header().seq(1);
-  targets.header().stamp_ns(bus::monotonic_ns());
-  targets.revision(1);
-  targets.set_name(set.configuration);
-  targets.cost_order(std::string(washout::cost_order_name(set.params.cost_order)));
-  service::fill_params(targets.params(), set.params);
-  targets_out.write(targets);
+  msg::SupervisorStatus st;
+  st.pilot(pilot);
+  auto publish_targets = [&] {
+    targets.header().seq(targets.header().seq() + 1);
+    targets.header().stamp_ns(bus::monotonic_ns());
+    targets.revision(sup.revision());
+    targets.set_name(sup.target().name);
+    targets.cost_order(std::string(washout::cost_order_name(sup.target().params.cost_order)));
+    service::fill_params(targets.params(), sup.target().params);
+    targets_out.write(targets);
+    std::printf("%s: target %s, revision %llu (%s)\n", kName, sup.target().name.c_str(),
+                static_cast<unsigned long long>(sup.revision()), sup.phase().c_str());
+    std::fflush(stdout);
+  };
+  publish_targets();
   service::announce_ready(kName);
 
-  msg::SupervisorStatus st;
-  st.active_set(set.configuration);
+  msg::ParamRequest req;
+  msg::FlightPhase phase;
+  std::int64_t next_status = 0;
   while (!bus::stop_requested()) {
-    st.header().seq(st.header().seq() + 1);
-    st.header().stamp_ns(bus::monotonic_ns());
-    status_out.write(st);
-    for (int i = 0; i < 10 && !bus::stop_requested(); ++i)
-      bus::sleep_until_ns(bus::monotonic_ns() + 100'000'000);
+    bool changed = false;
+    while (requests.take(req)) {  // 1
+      supervisor::Result r;
+      if (req.kind() == msg::ParamRequestKind::SET_ONE) {
+        r = sup.set_one(req.name(), req.value());
+      } else {
+        supervisor::NamedSet set;
+        std::string why;
+        r = set_from_request(req, set, &why) ? sup.set_all(set) : supervisor::Result{false, why};
+      }
+      st.last_request_id(req.id());
+      st.last_request_accepted(r.accepted);
+      st.last_request_reason(r.reason);
+      std::printf("%s: request %llu from %s %s%s\n", kName,
+                  static_cast<unsigned long long>(req.id()), req.source().c_str(),
+                  r.accepted ? "applied" : "refused: ", r.reason.c_str());
+      if (r.accepted) publish_targets();
+      changed = true;
+    }
+    while (phases.take(phase)) {  // 2
+      if (sup.on_phase({phase.on_ground(), phase.touchdown(), phase.turbulence_level()}))
+        publish_targets();
+      changed = true;
+    }
+    const std::int64_t now = bus::monotonic_ns();
+    if (changed || now >= next_status) {  // 3
+      st.header().seq(st.header().seq() + 1);
+      st.header().stamp_ns(now);
+      st.active_set(sup.target().name);
+      st.schedule_phase(sup.phase());
+      status_out.write(st);
+      next_status = now + 1'000'000'000;
+    }
+    bus::sleep_until_ns(now + 20'000'000);
   }
   return 0;
 }
@@ -51,10 +127,16 @@ int run(cli::Args& args) {
 
 int main(int argc, char** argv) {
   return service::service_main(
-      argc, argv, kName, "Supervisor: owns and publishes the washout's target parameter set.",
+      argc, argv, kName,
+      "Supervisor: owns the washout's target set; validates change requests; switches sets on "
+      "flight phase flags.",
       [](cli::Args& a) {
-        a.option("--params", "FILE.yaml", "the parameter set to publish",
-                 service::config_dir() + "/washout/AW4G.yaml");
+        a.option("--params", "FILE.yaml", "the parameter set to start with",
+                 service::config_dir() + "/washout/AW4G.yaml")
+            .option("--schedule", "FILE.yaml", "flight phase schedule (configs/schedules/)")
+            .option("--pilot", "NAME",
+                    "pilot profile configs/pilots/NAME.yaml: preferred set and schedule")
+            .option("--rate", "HZ", "the washout's rate, for the stability check", "500");
       },
       run);
 }

@@ -5,8 +5,10 @@
 //     refuse it with a reason in the status (nothing changes then).
 //  2. wait (at most 100 ms) for aircraft samples; for each, in order: derive dt from the
 //     sample times (guarded), step the rate limiter and push the effective set into the filter,
-//     step the filter, publish the platform pose.
-//  3. publish the parameter status when rate limiting starts or ends, and every 0.5 s.
+//     step the filter, publish the platform pose. (Ramps advance with the samples: the
+//     washout's own loop rate.)
+//  3. publish the parameter status on a new target, when rate limiting starts or ends, and
+//     every 0.5 s, samples or not.
 #include <cstdio>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -82,7 +84,7 @@ int run(cli::Args& args) {
     }
 
     // 2. Aircraft samples, each in order.
-    if (!motion_in.wait(std::chrono::milliseconds(100))) continue;
+    motion_in.wait(std::chrono::milliseconds(100));
     while (motion_in.take(m)) {
       const double t = m.header().sample_time_s();
       double dt = dt_nominal;
