@@ -5,3 +5,9 @@ target_link_libraries(test_suite PRIVATE motioncue_service motioncue_test_suppor
 add_dependencies(test_suite motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-supervisor motioncue-record motioncue-offline)
 gtest_discover_tests(test_suite DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+
+add_executable(test_supervisory test_supervisory.cpp)
+target_link_libraries(test_supervisory PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_supervisory motioncue-console motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-supervisor motioncue-record)
+gtest_discover_tests(test_supervisory DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

@@ -9,3 +9,4 @@ motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
           platform/test_geometry_yaml.cpp
   LIBS motioncue_platform motioncue_config)
+motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
