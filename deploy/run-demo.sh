@@ -10,4 +10,5 @@ bash "$here/deploy/install-deps.sh"
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j2
 cd "$here"
-exec "$build/services/motioncue-suite" --domain 42 --out "$here/out/suite" "$@"
+# The default pilot profile: AW4G in flight, the ground-handling set from touchdown (schedule).
+exec "$build/services/motioncue-suite" --domain 42 --pilot default --out "$here/out/suite" "$@"

@@ -34,27 +34,26 @@ int run(cli::Args& args) {
   msg::PlatformPose pose;
   msg::ActuatorCommand cmd;
   unsigned long long seq = 0, limited = 0;
-  double t_prev = 0;
-  bool have_prev = false;
+  int misses_before = 0;
+  service::StepGuard step_guard(dt_nominal);
   while (!bus::stop_requested()) {
     if (!pose_in.wait(std::chrono::milliseconds(100))) continue;
     while (pose_in.take(pose)) {
-      const double t = pose.header().sample_time_s();
-      double dt = have_prev ? t - t_prev : dt_nominal;
-      if (!(dt > 0)) continue;  // never step backwards
-      dt = std::min(dt, 5 * dt_nominal);
-      t_prev = t;
-      have_prev = true;
-      const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), dt);
+      if (!step_guard.started()) misses_before = pose_in.deadline_misses();  // waiting is no miss
+      const auto dt = step_guard.dt(pose.header().sample_time_s());
+      if (!dt) continue;  // never step backwards
+      const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
       if (o.command.limited() != 0) ++limited;
       service::fill_command(cmd, o, transform.hard_clips());
       service::derive_header(cmd.header(), pose.header(), ++seq);
       cmd_out.write(cmd);
     }
   }
-  std::printf("%s: %llu commands, limiting acted in %llu, hard clips %llu, %d deadline misses\n",
-              kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
-              pose_in.deadline_misses());
+  std::printf(
+      "%s: %llu commands, limiting acted in %llu, hard clips %llu, %d deadline misses while the "
+      "stream ran\n",
+      kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
+      pose_in.deadline_misses() - misses_before);
   return 0;
 }
 

@@ -26,13 +26,6 @@ namespace {
 
 constexpr const char* kName = "motioncue-bench";
 
-std::string own_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
-  return p.substr(0, p.rfind('/'));
-}
-
 struct ProcUse {
   double rss_mb = 0;
   double cpu_s = 0;  // user + system
@@ -65,7 +58,7 @@ double percentile(std::vector<double> v, double p) {
 
 void run_transport(const cli::Args& args, const std::string& transport, int domain, double seconds,
                    double rate) {
-  const std::string bin = own_dir();
+  const std::string bin = service::own_dir();
   const std::vector<std::string> common{
       "--domain", std::to_string(domain), "--transport", transport, "--qos", args.get("--qos")};
   std::vector<std::unique_ptr<service::Child>> procs;

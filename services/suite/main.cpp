@@ -22,13 +22,6 @@ namespace {
 
 constexpr const char* kName = "motioncue-suite";
 
-std::string own_dir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
-  return p.substr(0, p.rfind('/'));
-}
-
 std::string last_line_with(const std::string& text, const std::string& needle) {
   const auto pos = text.rfind(needle);
   if (pos == std::string::npos) return "";
@@ -39,7 +32,7 @@ std::string last_line_with(const std::string& text, const std::string& needle) {
 }
 
 int run(cli::Args& args) {
-  const std::string bin = args.has("--bin-dir") ? args.get("--bin-dir") : own_dir();
+  const std::string bin = args.has("--bin-dir") ? args.get("--bin-dir") : service::own_dir();
   const std::string out = args.get("--out");
   std::system(("mkdir -p '" + out + "'").c_str());
   const std::vector<std::string> common{"--domain",    args.get("--domain"),
@@ -63,7 +56,9 @@ int run(cli::Args& args) {
   bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> motion_cmd(
       part, bus::topic::kMotionCommand, "command");
 
-  start("supervisor", {"--params", args.get("--params")});
+  std::vector<std::string> sup{"--params", args.get("--params")};
+  if (args.has("--pilot")) sup = {"--pilot", args.get("--pilot")};
+  start("supervisor", sup);
   start("platform", {"--engage", "--geometry", args.get("--geometry")});
   start("actuators", {"--geometry", args.get("--geometry")});
   start("washout", {"--params", args.get("--params"), "--geometry", args.get("--geometry")});
@@ -167,6 +162,9 @@ int main(int argc, char** argv) {
                     service::config_dir() + "/washout/AW4G.yaml")
             .option("--geometry", "FILE.yaml", "motion-base geometry",
                     service::config_dir() + "/platform/default.yaml")
+            .option(
+                "--pilot", "NAME",
+                "pilot profile (configs/pilots/NAME.yaml): set and schedule; instead of --params")
             .option("--out", "DIR", "recording and logs", "out/suite")
             .option("--bin-dir", "DIR", "where the services are (default: next to this program)");
       },

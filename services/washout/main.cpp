@@ -55,9 +55,11 @@ int run(cli::Args& args) {
   msg::PlatformPose pose;
   msg::ParamTargets targets;
   msg::ParamStatus status;
-  unsigned long long seq = 0, samples = 0, clamped = 0, out_of_order = 0;
+  unsigned long long seq = 0, samples = 0;
   double t_prev = 0;
-  bool have_prev = false, was_limiting = true;
+  int misses_before = 0;
+  service::StepGuard step_guard(dt_nominal);
+  bool was_limiting = true;
   std::int64_t next_status_ns = 0;
 
   while (!bus::stop_requested()) {
@@ -86,21 +88,11 @@ int run(cli::Args& args) {
     // 2. Aircraft samples, each in order.
     motion_in.wait(std::chrono::milliseconds(100));
     while (motion_in.take(m)) {
-      const double t = m.header().sample_time_s();
-      double dt = dt_nominal;
-      if (have_prev) {
-        dt = t - t_prev;
-        if (!(dt > 0)) {  // duplicate or out of order: never step backwards
-          ++out_of_order;
-          continue;
-        }
-        if (dt > 5 * dt_nominal) {  // a gap (pause, lost samples): step at most 5 periods
-          dt = 5 * dt_nominal;
-          ++clamped;
-        }
-      }
-      t_prev = t;
-      have_prev = true;
+      if (!step_guard.started()) misses_before = motion_in.deadline_misses();  // waiting is no miss
+      const auto dt_or = step_guard.dt(m.header().sample_time_s());
+      if (!dt_or) continue;  // not after the previous sample: never step backwards
+      const double dt = *dt_or;
+      t_prev = m.header().sample_time_s();
       if (limiter.limiting()) {  // eq. (5) at the loop rate, then into the filter
         limiter.step(dt);
         filter.set_params(limiter.effective());
@@ -133,9 +125,9 @@ int run(cli::Args& args) {
   }
   std::printf(
       "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
-      "%d deadline misses\n",
-      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), clamped,
-      out_of_order, motion_in.deadline_misses());
+      "%d deadline misses while the stream ran\n",
+      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()),
+      step_guard.clamped(), step_guard.out_of_order(), motion_in.deadline_misses() - misses_before);
   return 0;
 }
 

@@ -176,5 +176,37 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
   EXPECT_NE(r.output.find("present 1            target 1"), std::string::npos) << r.output;
 }
 
+TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
+  Suite s(29, "estop");
+  s.start_ready("platform", {"--engage"});  // no supervisor, no washout: only the base
+  ASSERT_TRUE([&] {
+    for (int i = 0; i < 300; ++i) {
+      if (run_command(console(29, "status")).output.find("MOTION ENGAGED") != std::string::npos)
+        return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return false;
+  }()) << "the base did not engage";
+  const auto r = run_command(console(29, "estop"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("MOTION STOPPED"), std::string::npos);
+  const auto st = run_command(console(29, "status"));
+  EXPECT_TRUE(st.output.find("SETTLING") != std::string::npos ||
+              st.output.find("PARKED") != std::string::npos)
+      << st.output;
+}
+
+TEST(Supervisor, APilotProfileChosenAtTheSessionStartIsInEffect) {
+  Suite s(30, "pilot");
+  s.start_ready("supervisor", {"--pilot", "classical"});
+  const auto st = run_command(console(30, "status"));
+  EXPECT_NE(st.output.find("set CW | pilot classical"), std::string::npos) << st.output;
+  Child& bad = s.start("supervisor", {"--pilot", "nobody"});
+  ASSERT_TRUE(bad.wait_exit(std::chrono::seconds(20)));
+  EXPECT_EQ(bad.exit_code(), 1);
+  EXPECT_NE(bad.output().find("pilots/nobody.yaml: cannot open file"), std::string::npos)
+      << bad.output();
+}
+
 }  // namespace
 }  // namespace motioncue::test

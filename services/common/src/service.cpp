@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -62,6 +63,32 @@ void raise_loop_priority(const std::string& name, int priority) {
                  "%s: --realtime: cannot use SCHED_FIFO (needs root or CAP_SYS_NICE); "
                  "running at normal priority\n",
                  name.c_str());
+}
+
+std::string own_dir() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  const std::string p(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+  return p.substr(0, p.rfind('/'));
+}
+
+std::optional<double> StepGuard::dt(double t) {
+  if (!started_) {
+    started_ = true;
+    prev_ = t;
+    return dt_;
+  }
+  double dt = t - prev_;
+  if (!(dt > 0)) {
+    ++out_of_order_;
+    return std::nullopt;
+  }
+  if (dt > max_ * dt_) {
+    dt = max_ * dt_;
+    ++clamped_;
+  }
+  prev_ = t;
+  return dt;
 }
 
 void announce_ready(const std::string& name) {

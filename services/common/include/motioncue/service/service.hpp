@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "motioncue/cli/args.hpp"
@@ -25,6 +26,27 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
 // SCHED_FIFO for the calling (loop) thread, after the participant exists: Fast DDS threads
 // inherit the creator's class, so only the loop thread is raised. Warns and goes on without.
 void raise_loop_priority(const std::string& name, int priority = 80);
+
+// The directory of the running executable (launchers find the services next to themselves).
+std::string own_dir();
+
+// The step of a service that runs on each sample: dt from the samples' own times, guarded.
+// The first sample steps the nominal dt; a sample not after the previous one is skipped
+// (nullopt: never step backwards); a gap (pause, lost samples) steps at most max_periods.
+class StepGuard {
+ public:
+  explicit StepGuard(double nominal_dt, double max_periods = 5)
+      : dt_(nominal_dt), max_(max_periods) {}
+  std::optional<double> dt(double sample_time);
+  bool started() const { return started_; }
+  unsigned long long clamped() const { return clamped_; }
+  unsigned long long out_of_order() const { return out_of_order_; }
+
+ private:
+  double dt_, max_, prev_ = 0;
+  bool started_ = false;
+  unsigned long long clamped_ = 0, out_of_order_ = 0;
+};
 
 // Printed once the service's DDS entities exist: tests and launchers wait for it.
 void announce_ready(const std::string& name);
