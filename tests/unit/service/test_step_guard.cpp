@@ -12,10 +12,10 @@ TEST(StepGuard, StepsFromSampleTimesNeverBackwardsAndAtMostFivePeriods) {
   EXPECT_TRUE(g.started());
   EXPECT_NEAR(*g.dt(10.002), 0.002, 1e-15);
   EXPECT_NEAR(*g.dt(10.006), 0.004, 1e-15);  // one sample lost: the true step
-  EXPECT_FALSE(g.dt(10.006).has_value());   // a duplicate is skipped
-  EXPECT_FALSE(g.dt(10.001).has_value());   // so is an old one
+  EXPECT_FALSE(g.dt(10.006).has_value());    // a duplicate is skipped
+  EXPECT_FALSE(g.dt(10.001).has_value());    // so is an old one
   EXPECT_EQ(g.out_of_order(), 2u);
-  EXPECT_NEAR(*g.dt(12.0), 0.010, 1e-15);   // a pause: at most five periods
+  EXPECT_NEAR(*g.dt(12.0), 0.010, 1e-15);  // a pause: at most five periods
   EXPECT_EQ(g.clamped(), 1u);
   EXPECT_NEAR(*g.dt(12.002), 0.002, 1e-12);  // and on from the new time
 }
