@@ -77,9 +77,9 @@
       </rtps>
     </participant>
 
-    <!-- Streams at loop rate. Reliable with a history: the integrating washout must see every
-         sample in order, and a take() a little late must not lose one (a departure from
-         KEEP_LAST 1, which would drop samples the integrators need). The deadline
+    <!-- Streams at loop rate, reliable (--streams reliable): every sample arrives, for
+         recordings that must be complete (analysis, the offline-equivalence test). A history,
+         so a take() a little late loses nothing. The deadline
          (four 500 Hz periods) is the same on both sides, so writers and readers match. -->
     <data_writer profile_name="stream">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
@@ -112,6 +112,34 @@
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- The same streams best effort (the default, --streams best-effort): the real-time
+         path, lowest latency and CPU. A lost sample is stepped over by the washout's dt guard;
+         the platform wants only the newest command anyway. -->
+    <data_writer profile_name="stream_be">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="stream_be">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+    <data_reader profile_name="stream_latest_be">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>

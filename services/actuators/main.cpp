@@ -25,21 +25,24 @@ int run(cli::Args& args) {
 
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
-      part, bus::topic::kPlatformPose, "stream");
+      part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(
-      part, bus::topic::kActuatorCommand, "stream");
+      part, bus::topic::kActuatorCommand, part.stream_profile());
   if (args.has("--realtime")) service::raise_loop_priority(kName);
   service::announce_ready(kName);
 
   msg::PlatformPose pose;
   msg::ActuatorCommand cmd;
   unsigned long long seq = 0, limited = 0;
-  int misses_before = 0;
+  int misses_before = 0, misses_last = 0;
   service::StepGuard step_guard(dt_nominal);
   while (!bus::stop_requested()) {
     if (!pose_in.wait(std::chrono::milliseconds(100))) continue;
     while (pose_in.take(pose)) {
-      if (!step_guard.started()) misses_before = pose_in.deadline_misses();  // waiting is no miss
+      // Deadline misses between the first and the last sample: waiting for the stream to start,
+      // or after it ended, is no miss.
+      misses_last = pose_in.deadline_misses();
+      if (!step_guard.started()) misses_before = misses_last;
       const auto dt = step_guard.dt(pose.header().sample_time_s());
       if (!dt) continue;  // never step backwards
       const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
@@ -53,7 +56,7 @@ int run(cli::Args& args) {
       "%s: %llu commands, limiting acted in %llu, hard clips %llu, %d deadline misses while the "
       "stream ran\n",
       kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
-      pose_in.deadline_misses() - misses_before);
+      misses_last - misses_before);
   return 0;
 }
 

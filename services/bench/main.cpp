@@ -60,7 +60,8 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
                    double rate) {
   const std::string bin = service::own_dir();
   const std::vector<std::string> common{
-      "--domain", std::to_string(domain), "--transport", transport, "--qos", args.get("--qos")};
+      "--domain", std::to_string(domain), "--transport", transport,
+      "--qos",    args.get("--qos"),      "--streams",   args.get("--streams")};
   std::vector<std::unique_ptr<service::Child>> procs;
   const char* names[3] = {"platform", "actuators", "washout"};
   for (const char* svc : names) {
@@ -79,11 +80,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   po.domain = domain;
   po.transport = bus::parse_transport(transport);
   po.qos_file = args.get("--qos");
+  po.reliable_streams = args.get("--streams") == "reliable";
   bus::Participant part(po);
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
-      part, bus::topic::kAircraftMotion, "stream");
+      part, bus::topic::kAircraftMotion, part.stream_profile());
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
-      part, bus::topic::kPlatformState, "stream");
+      part, bus::topic::kPlatformState, part.stream_profile());
   const std::int64_t give_up = bus::monotonic_ns() + 20'000'000'000;
   while (out.matched() < 1 || state.matched() < 1) {
     if (bus::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
@@ -131,8 +133,9 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
 
   std::vector<double> v;
   for (const auto& [seq, us] : latency_us) v.push_back(us);
-  std::printf("%s over %s: %zu samples at %.0f Hz, %zu commands seen at the platform\n", kName,
-              transport == "udp" ? "UDP loopback" : "shared memory", n, rate, v.size());
+  std::printf("%s over %s, %s streams: %zu samples at %.0f Hz, %zu commands seen at the platform\n",
+              kName, transport == "udp" ? "UDP loopback" : "shared memory",
+              args.get("--streams").c_str(), n, rate, v.size());
   std::printf("  latency  p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n",
               percentile(v, 50), percentile(v, 99), percentile(v, 99.9),
               v.empty() ? NAN : *std::max_element(v.begin(), v.end()));

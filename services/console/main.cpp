@@ -51,7 +51,7 @@ class Station {
         targets_(part_, bus::topic::kParamTargets, "state"),
         status_(part_, bus::topic::kParamStatus, "state"),
         supervisor_(part_, bus::topic::kSupervisorStatus, "state"),
-        platform_(part_, bus::topic::kPlatformState, "stream"),
+        platform_(part_, bus::topic::kPlatformState, part_.stream_profile()),
         requests_(part_, bus::topic::kParamRequest, "command"),
         motion_(part_, bus::topic::kMotionCommand, "command") {
     // Ids unique across console runs: wall-clock microseconds.

@@ -41,7 +41,7 @@ int run(cli::Args& args) {
 
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(
-      part, bus::topic::kAircraftMotion, "stream");
+      part, bus::topic::kAircraftMotion, part.stream_profile());
   bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(
       part, bus::topic::kFlightPhase, "state");
   service::announce_ready(kName);

@@ -33,11 +33,11 @@ int run(cli::Args& args) {
   // Participants first, then the loop thread's priority: DDS threads inherit the creator's.
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
-      part, bus::topic::kActuatorCommand, "stream_latest", /*stamp_arrivals=*/true);
+      part, bus::topic::kActuatorCommand, part.stream_profile(true), /*stamp_arrivals=*/true);
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command");
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
-      part, bus::topic::kPlatformState, "stream");
+      part, bus::topic::kPlatformState, part.stream_profile());
   if (args.has("--realtime")) service::raise_loop_priority(kName);
   if (args.has("--engage")) base.engage();
   service::announce_ready(kName);

@@ -35,9 +35,9 @@ int run(cli::Args& args) {
   const std::string bin = args.has("--bin-dir") ? args.get("--bin-dir") : service::own_dir();
   const std::string out = args.get("--out");
   std::system(("mkdir -p '" + out + "'").c_str());
-  const std::vector<std::string> common{"--domain",    args.get("--domain"),
-                                        "--transport", args.get("--transport"),
-                                        "--qos",       args.get("--qos")};
+  const std::vector<std::string> common{
+      "--domain", args.get("--domain"), "--transport", args.get("--transport"),
+      "--qos",    args.get("--qos"),    "--streams",   args.get("--streams")};
   std::vector<std::unique_ptr<service::Child>> procs;
   auto start = [&](const std::string& svc, std::vector<std::string> extra) -> service::Child& {
     std::vector<std::string> argv{bin + "/motioncue-" + svc};
@@ -142,11 +142,18 @@ int run(cli::Args& args) {
     if (!line.empty()) std::printf("  %s\n", line.c_str());
   }
   std::printf("  recording: %s/*.csv, logs: %s/*.log\n", out.c_str(), out.c_str());
-  // Success: every aircraft sample went through every stage and the base ended parked.
-  const bool ok = c.motion > 0 && c.pose == c.motion && c.command == c.motion &&
-                  s.mode == static_cast<int>(platform::Mode::kParked) && s.hard_clips == 0;
+  // Success: the scenario ran through every stage and the base ended parked. Best-effort
+  // streams may lose a sample (the washout steps over it; this recording may miss one too);
+  // reliable ones may not.
+  const bool complete = c.pose == c.motion && c.command == c.motion;
+  if (!complete)
+    std::printf("  the recording missed samples (best-effort streams): see the counts above\n");
+  const bool ok = c.motion > 0 && c.command > 0 &&
+                  s.mode == static_cast<int>(platform::Mode::kParked) && s.hard_clips == 0 &&
+                  (complete || args.get("--streams") != "reliable");
   if (!ok)
-    std::printf("  NOT OK: samples were lost, the base did not park, or the hard clip acted\n");
+    std::printf(
+        "  NOT OK: the base did not park, the hard clip acted, or reliable streams lost samples\n");
   return ok ? 0 : 1;
 }
 

@@ -41,11 +41,11 @@ int run(cli::Args& args) {
 
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
-      part, bus::topic::kAircraftMotion, "stream");
+      part, bus::topic::kAircraftMotion, part.stream_profile());
   bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
       part, bus::topic::kParamTargets, "state");
   bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
-      part, bus::topic::kPlatformPose, "stream");
+      part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
       part, bus::topic::kParamStatus, "state");
   if (args.has("--realtime")) service::raise_loop_priority(kName);
@@ -57,7 +57,7 @@ int run(cli::Args& args) {
   msg::ParamStatus status;
   unsigned long long seq = 0, samples = 0;
   double t_prev = 0;
-  int misses_before = 0;
+  int misses_before = 0, misses_last = 0;
   service::StepGuard step_guard(dt_nominal);
   bool was_limiting = true;
   std::int64_t next_status_ns = 0;
@@ -88,7 +88,10 @@ int run(cli::Args& args) {
     // 2. Aircraft samples, each in order.
     motion_in.wait(std::chrono::milliseconds(100));
     while (motion_in.take(m)) {
-      if (!step_guard.started()) misses_before = motion_in.deadline_misses();  // waiting is no miss
+      // Deadline misses between the first and the last sample: waiting for the stream to start,
+      // or after it ended, is no miss.
+      misses_last = motion_in.deadline_misses();
+      if (!step_guard.started()) misses_before = misses_last;
       const auto dt_or = step_guard.dt(m.header().sample_time_s());
       if (!dt_or) continue;  // not after the previous sample: never step backwards
       const double dt = *dt_or;
@@ -127,7 +130,7 @@ int run(cli::Args& args) {
       "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
       "%d deadline misses while the stream ran\n",
       kName, samples, static_cast<unsigned long long>(filter.rejected_steps()),
-      step_guard.clamped(), step_guard.out_of_order(), motion_in.deadline_misses() - misses_before);
+      step_guard.clamped(), step_guard.out_of_order(), misses_last - misses_before);
   return 0;
 }
 

@@ -29,9 +29,13 @@ class Suite {
   const std::string& dir() const { return dir_; }
   int domain() const { return domain_; }
 
+  // Every process started from now on uses reliable streams (complete recordings).
+  void reliable_streams() { reliable_ = true; }
+
   Child& start(const std::string& service, std::vector<std::string> args,
                const std::string& tag = "") {
     std::vector<std::string> argv{bin("motioncue-" + service), "--domain", std::to_string(domain_)};
+    if (reliable_) argv.insert(argv.end(), {"--streams", "reliable"});
     argv.insert(argv.end(), args.begin(), args.end());
     const std::string log = dir_ + "/" + service + tag + "_" + std::to_string(++started_) + ".log";
     procs_.push_back(std::make_unique<Child>(argv, log));
@@ -73,6 +77,7 @@ class Suite {
   int domain_;
   std::string dir_;
   int started_ = 0;
+  bool reliable_ = false;
   std::vector<std::unique_ptr<Child>> procs_;
 };
 

@@ -31,7 +31,7 @@ class Instructor {
           o.name = "test-instructor";
           return o;
         }()),
-        state_(part_, bus::topic::kPlatformState, "stream"),
+        state_(part_, bus::topic::kPlatformState, part_.stream_profile()),
         cmd_(part_, bus::topic::kMotionCommand, "command") {}
 
   // Latest platform state within `timeout` that satisfies `pred`.
@@ -98,6 +98,7 @@ void fly_recorded(Suite& s, Instructor& ins, const std::vector<std::string>& fli
 
 TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
   Suite s(21, "delivers");
+  s.reliable_streams();  // the recording must hold every sample to count them
   Instructor ins(21);
   ASSERT_NO_FATAL_FAILURE(fly_recorded(s, ins));
   const Table motion = read_table(s.dir() + "/rec/aircraft_motion.csv");
@@ -122,6 +123,7 @@ TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
 
 TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
   Suite s(22, "equivalence");
+  s.reliable_streams();  // "with no sample lost": the comparison needs every sample
   Instructor ins(22);
   const std::string dumped = s.dir() + "/dumped.csv";
   ASSERT_NO_FATAL_FAILURE(fly_recorded(s, ins, {"--dump-track", dumped}));

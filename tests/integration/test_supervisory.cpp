@@ -123,6 +123,7 @@ TEST(Console, DrivenInATerminalChangesStoresLoadsAndStopsTheMotion) {
 
 TEST(Supervisor, TheTouchdownFlagSwitchesToTheGroundSetThroughTheRateLimiter) {
   Suite s(27, "touchdown");
+  s.reliable_streams();
   s.start_ready("supervisor", {"--schedule", kConfigs + "/schedules/default.yaml"});
   s.start_ready("washout", {"--params", washout_config("AW4G")});
   Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "2"});

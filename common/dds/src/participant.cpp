@@ -13,7 +13,7 @@ Transport parse_transport(const std::string& s) {
   throw std::runtime_error("transport '" + s + "' is not udp, shm or lan");
 }
 
-Participant::Participant(const ParticipantOptions& o) {
+Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_streams) {
   if (o.domain < 0 || o.domain > 101)
     throw std::runtime_error("domain " + std::to_string(o.domain) + " is not in 0..101");
   auto* factory = DomainParticipantFactory::get_instance();

@@ -35,10 +35,10 @@ std::vector<std::string> cols(std::vector<std::string> c) {
 
 struct Recorder::Impl {
   Impl(bus::Participant& p, const std::string& dir)
-      : motion(p, bus::topic::kAircraftMotion, "stream"),
-        pose(p, bus::topic::kPlatformPose, "stream"),
-        command(p, bus::topic::kActuatorCommand, "stream"),
-        state(p, bus::topic::kPlatformState, "stream"),
+      : motion(p, bus::topic::kAircraftMotion, p.stream_profile()),
+        pose(p, bus::topic::kPlatformPose, p.stream_profile()),
+        command(p, bus::topic::kActuatorCommand, p.stream_profile()),
+        state(p, bus::topic::kPlatformState, p.stream_profile()),
         phase(p, bus::topic::kFlightPhase, "state"),
         status(p, bus::topic::kParamStatus, "state"),
         motion_csv(dir + "/aircraft_motion.csv"),

@@ -22,6 +22,10 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   o.domain = static_cast<int>(args.get_int("--domain", 0, 101));
   o.qos_file = args.get("--qos");
   o.name = name;
+  const std::string streams = args.get("--streams");
+  if (streams != "best-effort" && streams != "reliable")
+    throw cli::UsageError("--streams: '" + streams + "' is not best-effort or reliable");
+  o.reliable_streams = streams == "reliable";
   try {
     o.transport = bus::parse_transport(args.get("--transport"));
   } catch (const std::runtime_error& e) {
@@ -40,7 +44,11 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
         .option("--qos", "FILE.xml", "Fast DDS QoS profiles", config_dir() + "/qos/motioncue.xml")
         .option("--transport", "udp|shm|lan",
                 "loopback UDP, loopback shared memory, or every interface (several computers)",
-                "udp");
+                "udp")
+        .option("--streams", "best-effort|reliable",
+                "loop-rate streams: best effort (real time) or reliable (complete recordings); "
+                "the same on every process",
+                "best-effort");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));

@@ -47,8 +47,9 @@ Transport parse_transport(const std::string& s);  // "udp", "shm", "lan"; throws
 struct ParticipantOptions {
   int domain = 0;  // 0..101
   Transport transport = Transport::kUdpLoopback;
-  std::string qos_file;  // the XML profiles file
-  std::string name;      // participant name, for tools
+  std::string qos_file;           // the XML profiles file
+  std::string name;               // participant name, for tools
+  bool reliable_streams = false;  // streams reliable (complete recordings) or best effort
 };
 
 class Participant {
@@ -60,11 +61,17 @@ class Participant {
 
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name);
+  // The QoS profile of the loop-rate streams, as chosen for the whole deployment: "stream"
+  // (reliable) or "stream_be"; `latest` for a reader that wants only the newest sample.
+  std::string stream_profile(bool latest = false) const {
+    return std::string(latest ? "stream_latest" : "stream") + (reliable_ ? "" : "_be");
+  }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
 
  private:
   eprosima::fastdds::dds::DomainParticipant* p_ = nullptr;
+  bool reliable_ = false;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
