@@ -11,4 +11,7 @@ cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build "$build" -j2
 cd "$here"
 # The default pilot profile: AW4G in flight, the ground-handling set from touchdown (schedule).
-exec "$build/services/motioncue-suite" --domain 42 --pilot default --out "$here/out/suite" "$@"
+# Reliable streams, so that the recording holds every sample (the real-time default is
+# best effort: add --streams best-effort to see it).
+exec "$build/services/motioncue-suite" --domain 42 --pilot default --streams reliable \
+  --out "$here/out/suite" "$@"
