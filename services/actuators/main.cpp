@@ -17,9 +17,7 @@ namespace {
 constexpr const char* kName = "motioncue-actuators";
 
 int run(cli::Args& args) {
-  const double rate = args.get_double("--rate");
-  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
-  const double dt_nominal = 1.0 / rate;
+  const double dt_nominal = service::nominal_step(args);
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
   platform::ActuatorTransform transform(geometry);
 

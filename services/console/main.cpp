@@ -89,42 +89,42 @@ class Station {
 
   // A parameter request, acked by the supervisor: 0 applied, 1 refused, 3 no answer.
   int request(msg::ParamRequest r, std::string* reason) {
-    r.id(++next_id_);
-    r.source(kName);
-    if (!wait_match(requests_)) return no_answer(reason, "no supervisor");
-    requests_.write(r);
-    const unsigned long long id = r.id();
-    if (!wait(
-            [id](const View& v) {
-              return v.have_supervisor && v.supervisor.last_request_id() == id;
-            },
-            std::chrono::seconds(5)))
-      return no_answer(reason, "the supervisor did not answer");
-    const View v = view();
-    *reason = v.supervisor.last_request_reason();
-    return v.supervisor.last_request_accepted() ? 0 : 1;
+    return send_acked(requests_, r, "supervisor", reason, [](const View& v, unsigned long long id) {
+      return v.have_supervisor && v.supervisor.last_request_id() == id
+                 ? std::optional<std::pair<bool, std::string>>(
+                       {v.supervisor.last_request_accepted(), v.supervisor.last_request_reason()})
+                 : std::nullopt;
+    });
   }
   // A motion command to the platform directly: 0 done, 1 refused, 3 no answer.
   int motion(msg::MotionCommandKind kind, std::string* reason) {
     msg::MotionCommand c;
-    c.id(++next_id_);
     c.kind(kind);
-    c.source(kName);
-    if (!wait_match(motion_)) return no_answer(reason, "no platform");
-    motion_.write(c);
-    const unsigned long long id = c.id();
-    if (!wait(
-            [id](const View& v) {
-              return v.have_platform && v.platform.last_motion_command_id() == id;
-            },
-            std::chrono::seconds(5)))
-      return no_answer(reason, "the platform did not answer");
-    const View v = view();
-    *reason = v.platform.last_motion_command_reason();
-    return v.platform.last_motion_command_accepted() ? 0 : 1;
+    return send_acked(motion_, c, "platform", reason, [](const View& v, unsigned long long id) {
+      return v.have_platform && v.platform.last_motion_command_id() == id
+                 ? std::optional<std::pair<bool, std::string>>(
+                       {v.platform.last_motion_command_accepted(),
+                        v.platform.last_motion_command_reason()})
+                 : std::nullopt;
+    });
   }
 
  private:
+  // Sends `m` with a fresh id to `who` and waits up to 5 s for its ack, found in the view by
+  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer.
+  template <class W, class M, class Ack>
+  int send_acked(W& w, M& m, const std::string& who, std::string* reason, const Ack& ack) {
+    m.id(++next_id_);
+    m.source(kName);
+    if (!wait_match(w)) return no_answer(reason, "no " + who);
+    w.write(m);
+    const unsigned long long id = m.id();
+    std::optional<std::pair<bool, std::string>> answer;
+    wait([&](const View& v) { return (answer = ack(v, id)).has_value(); }, std::chrono::seconds(5));
+    if (!answer) return no_answer(reason, "the " + who + " did not answer");
+    *reason = answer->second;
+    return answer->first ? 0 : 1;
+  }
   template <class W>
   bool wait_match(W& w) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -134,7 +134,7 @@ class Station {
     }
     return true;
   }
-  static int no_answer(std::string* reason, const char* why) {
+  static int no_answer(std::string* reason, const std::string& why) {
     *reason = why;
     return 3;
   }

@@ -36,8 +36,7 @@ bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std
 }
 
 int run(cli::Args& args) {
-  const double rate = args.get_double("--rate");
-  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  const double dt = service::nominal_step(args);
   std::string params_path = args.get("--params"), schedule_path, pilot = "none";
   if (args.has("--pilot")) {
     const config::PilotProfile prof =
@@ -48,10 +47,10 @@ int run(cli::Args& args) {
   }
   if (args.has("--params")) params_path = args.get("--params");
   if (args.has("--schedule")) schedule_path = args.get("--schedule");
-  const config::ParamSetFile initial = config::load_param_set(params_path, 1.0 / rate);
+  const config::ParamSetFile initial = config::load_param_set(params_path, dt);
   std::optional<supervisor::Schedule> schedule;
-  if (!schedule_path.empty()) schedule = config::load_schedule(schedule_path, 1.0 / rate);
-  supervisor::Supervisor sup({initial.configuration, initial.params}, 1.0 / rate, schedule);
+  if (!schedule_path.empty()) schedule = config::load_schedule(schedule_path, dt);
+  supervisor::Supervisor sup({initial.configuration, initial.params}, dt, schedule);
 
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ParamRequest, msg::ParamRequestPubSubType> requests(

@@ -28,9 +28,7 @@ namespace {
 constexpr const char* kName = "motioncue-washout";
 
 int run(cli::Args& args) {
-  const double rate = args.get_double("--rate");
-  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
-  const double dt_nominal = 1.0 / rate;
+  const double dt_nominal = service::nominal_step(args);
   const config::ParamSetFile initial = config::load_param_set(args.get("--params"), dt_nominal);
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
 

@@ -73,6 +73,12 @@ void raise_loop_priority(const std::string& name, int priority) {
                  name.c_str());
 }
 
+double nominal_step(const cli::Args& args) {
+  const double rate = args.get_double("--rate");
+  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  return 1.0 / rate;
+}
+
 std::string own_dir() {
   char buf[4096];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);

@@ -27,6 +27,9 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
 // inherit the creator's class, so only the loop thread is raised. Warns and goes on without.
 void raise_loop_priority(const std::string& name, int priority = 80);
 
+// The nominal loop step from --rate (HZ, > 0), s.
+double nominal_step(const cli::Args& args);
+
 // The directory of the running executable (launchers find the services next to themselves).
 std::string own_dir();
 
