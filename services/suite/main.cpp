@@ -136,9 +136,8 @@ int run(cli::Args& args) {
       platform::mode_name(static_cast<platform::Mode>(s.mode)));
   for (const auto& p : procs) {  // each service's own closing line: deadline misses, overruns
     const std::string text = p->output();
-    const auto line = last_line_with(text, "deadline misses").empty()
-                          ? last_line_with(text, "overruns")
-                          : last_line_with(text, "deadline misses");
+    std::string line = last_line_with(text, "deadline misses");
+    if (line.empty()) line = last_line_with(text, "overruns");
     if (!line.empty()) std::printf("  %s\n", line.c_str());
   }
   std::printf("  recording: %s/*.csv, logs: %s/*.log\n", out.c_str(), out.c_str());

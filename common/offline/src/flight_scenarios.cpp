@@ -93,7 +93,9 @@ std::vector<Vec3> dryden_gusts(const TurbulenceSpec& s, std::size_t n, double dt
   const double V = s.airspeed;
   std::mt19937_64 rng(s.seed);
   std::normal_distribution<double> white(0.0, 1.0);
-  const double scale = 1.0 / std::sqrt(dt);  // unit-intensity continuous white noise
+  // The Dryden forms below give variance sigma^2 for white noise of one-sided spectral density
+  // 1 (two-sided pi); sampled at dt, that is variance pi / dt.
+  const double scale = std::sqrt(kPi / dt);
   // u: first order, H = su sqrt(2 Lu / (pi V)) / (1 + (Lu/V) s).
   // v, w: H = sigma sqrt(L / (pi V)) (1 + sqrt(3) (L/V) s) / (1 + (L/V) s)^2, as two stages.
   double xu = 0, v1 = 0, v2 = 0, w1 = 0, w2 = 0;
@@ -121,13 +123,10 @@ std::vector<Vec3> dryden_gusts(const TurbulenceSpec& s, std::size_t n, double dt
 namespace {
 
 // Adds the gusts' effect to a sample: lift change in heave, side force, and roll.
-void add_gust(const TurbulenceSpec& s, const Vec3& g, const Vec3& g_prev, double dt,
-              AircraftSample& out) {
+void add_gust(const TurbulenceSpec& s, const Vec3& g, AircraftSample& out) {
   out.f[2] -= s.lift_response * g[2];  // an up-gust (w_g < 0, z down) pushes the aircraft up
   out.f[1] += s.side_response * g[1];
   out.w[0] += s.roll_response * g[1];  // the gust itself: its derivative carries white noise
-  (void)g_prev;
-  (void)dt;
   out.turbulence = s.intensity;
 }
 
@@ -141,7 +140,7 @@ FlightTrack make_approach(const ApproachSpec& a, double duration, double rate) {
   for (std::size_t k = 0; k < n; ++k) {
     AircraftSample s;
     s.t = static_cast<double>(k) * out.track.dt;
-    add_gust(a.turbulence, gusts[k], gusts[k == 0 ? 0 : k - 1], out.track.dt, s);
+    add_gust(a.turbulence, gusts[k], s);
     InfoSample info;
     info.airspeed = a.turbulence.airspeed + gusts[k][0];
     info.altitude =
@@ -170,9 +169,8 @@ FlightTrack make_touch_and_go(const TouchAndGoSpec& tg, double rate) {
     s.t = t;
     InfoSample info;
     info.airspeed = tg.turbulence.airspeed;
-    const Vec3 g_prev = gusts[k == 0 ? 0 : k - 1];
     if (t < t_flare) {  // final approach in light turbulence
-      add_gust(tg.turbulence, gusts[k], g_prev, out.track.dt, s);
+      add_gust(tg.turbulence, gusts[k], s);
       altitude -= out.track.dt * tg.turbulence.airspeed * std::sin(3 * kDegToRad);
       info.attitude = Vec3(0, 2 * kDegToRad, 0);
     } else if (t < t_td) {  // flare: pull up gently, sink rate falls to the touchdown value
@@ -196,7 +194,7 @@ FlightTrack make_touch_and_go(const TouchAndGoSpec& tg, double rate) {
       info.attitude = Vec3(0, 8 * kDegToRad * smooth(t, t_rot, 3.0), 0);
     } else {  // climb-out
       s.f = Vec3(1.0, 0, -kGravity * 1.05);
-      add_gust(tg.turbulence, gusts[k], g_prev, out.track.dt, s);
+      add_gust(tg.turbulence, gusts[k], s);
       altitude += out.track.dt * 5.0;
       info.attitude = Vec3(0, 8 * kDegToRad, 0);
     }

@@ -33,7 +33,6 @@ namespace {
 
 // Per-pair symbol suffix as in the paper (x: surge/pitch, y: sway/roll, z: heave/yaw).
 constexpr const char* kPairSuffix[kNumPairs] = {"x", "y", "z"};
-constexpr const char* kTransName[kNumPairs] = {"x", "y", "z"};
 constexpr const char* kRotName[kNumPairs] = {"theta", "phi", "psi"};
 
 }  // namespace
@@ -70,7 +69,7 @@ ParamSchema::ParamSchema() {
     const bool tilted = c != static_cast<std::size_t>(Pair::kHeaveYaw);
     const bool heave_yaw = !tilted;
 
-    add("K_A_t", std::string("K_A^") + kTransName[c], "-", 1, 0, 2, 0.1,
+    add("K_A_t", std::string("K_A^") + kPairSuffix[c], "-", 1, 0, 2, 0.1,
         "scale of the specific-force increment")
         .field = &ChannelParams::K_t;
     add("K_A_r", std::string("K_A^") + kRotName[c], "-", 1, 0, 2, 0.1, "scale of the angular rate")
