@@ -104,7 +104,7 @@ class Station {
       return v.have_platform && v.platform.last_motion_command_id() == id
                  ? std::optional<std::pair<bool, std::string>>(
                        {v.platform.last_motion_command_accepted(),
-                        v.platform.last_motion_command_reason()})
+                        service::text_of(v.platform.last_motion_command_reason())})
                  : std::nullopt;
     });
   }
@@ -167,7 +167,8 @@ std::string status_line(const View& v) {
   std::string mode = v.have_platform
                          ? platform::mode_name(static_cast<platform::Mode>(v.platform.mode()))
                          : "NO PLATFORM";
-  if (v.have_platform && !v.platform.fault().empty()) mode += " (" + v.platform.fault() + ")";
+  if (v.have_platform && v.platform.fault()[0] != '\0')
+    mode += " (" + service::text_of(v.platform.fault()) + ")";
   std::string s = "MOTION " + mode;
   s += " | set " + (v.have_supervisor ? v.supervisor.active_set() : std::string("?"));
   s += " | pilot " + (v.have_supervisor ? v.supervisor.pilot() : std::string("?"));

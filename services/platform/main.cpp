@@ -8,7 +8,11 @@
 //     latency from the aircraft sample's origin stamp to its arrival here;
 //  3. one base step: modes, watchdog (commands late, stopped or non-finite settle the base),
 //     driver write and read;
-//  4. the platform state.
+//  4. the platform state: after every command taken, every motion command and every change of
+//     mode, and otherwise at --idle-state-rate. One state per command keeps each command's
+//     latency visible; not publishing the ticks between saves most of the loop's cost (a DDS
+//     write is the dearest thing it does).
+#include <cmath>
 #include <cstdio>
 
 #include "ControlPubSubTypes.h"
@@ -26,6 +30,10 @@ constexpr const char* kName = "motioncue-platform";
 int run(cli::Args& args) {
   const double rate = args.get_double("--rate");
   if (!(rate >= 100 && rate <= 10000)) throw cli::UsageError("--rate must be in [100, 10000] Hz");
+  const double idle_rate = args.get_double("--idle-state-rate");
+  if (!(idle_rate >= 10 && idle_rate <= rate))
+    throw cli::UsageError("--idle-state-rate must be in [10, --rate] Hz");
+  const auto idle_ticks = static_cast<unsigned long long>(std::lround(rate / idle_rate));
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
   platform::SimulatedDriver driver(geometry, platform::park_lengths(geometry));
   platform::MotionBase base(geometry, driver);
@@ -47,7 +55,8 @@ int run(cli::Args& args) {
   msg::ActuatorCommand cmd;
   msg::MotionCommand mc;
   msg::PlatformState st;
-  unsigned long long seq = 0, received = 0, overruns = 0;
+  unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
+  platform::Mode last_mode = base.status().mode;
   std::int64_t deadline = bus::monotonic_ns();
   while (!bus::stop_requested()) {
     deadline += period_ns;
@@ -58,7 +67,10 @@ int run(cli::Args& args) {
       deadline = now;
     }
 
+    ++tick;
+    bool acked = false;
     while (motion_in.take(mc)) {  // 1
+      acked = true;
       std::string why;
       bool ok = true;
       switch (mc.kind()) {
@@ -77,7 +89,7 @@ int run(cli::Args& args) {
       }
       st.last_motion_command_id(mc.id());
       st.last_motion_command_accepted(ok);
-      st.last_motion_command_reason(why);
+      service::set_text(st.last_motion_command_reason(), why);
       std::printf("%s: motion command %llu from %s: %s%s\n", kName,
                   static_cast<unsigned long long>(mc.id()), mc.source().c_str(),
                   ok ? "done" : "refused: ", why.c_str());
@@ -92,17 +104,24 @@ int run(cli::Args& args) {
       st.command_sample_time_s(cmd.header().sample_time_s());
       st.command_latency_ns(cmd_in.last_arrival_ns() - cmd.header().origin_stamp_ns());
     }
-    service::fill_state(st, base.step(dt));  // 3
-    st.commands_received(received);          // 4
+    const platform::BaseStatus& bs = base.step(dt);  // 3
+    const bool mode_changed = bs.mode != last_mode;
+    last_mode = bs.mode;
+    if (!(fresh || acked || mode_changed || tick - last_state_tick >= idle_ticks)) continue;
+    last_state_tick = tick;  // 4
+    service::fill_state(st, bs);
+    st.tick(tick);
+    st.commands_received(received);
     st.header().seq(++seq);
     st.header().sample_time_s(st.command_sample_time_s());
     st.header().origin_stamp_ns(cmd.header().origin_stamp_ns());
     st.header().stamp_ns(bus::monotonic_ns());
     state_out.write(st);
   }
-  std::printf("%s: %llu ticks, %llu commands, %llu overruns, %llu faults, final mode %s\n", kName,
-              seq, received, overruns, static_cast<unsigned long long>(base.status().faults),
-              platform::mode_name(base.status().mode));
+  std::printf(
+      "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, final mode %s\n",
+      kName, tick, received, seq, overruns, static_cast<unsigned long long>(base.status().faults),
+      platform::mode_name(base.status().mode));
   return 0;
 }
 
@@ -115,6 +134,9 @@ int main(int argc, char** argv) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry, servo and profile limits",
                  service::config_dir() + "/platform/default.yaml")
             .option("--rate", "HZ", "servo loop rate", "1000")
+            .option("--idle-state-rate", "HZ",
+                    "platform state rate while no commands arrive (otherwise one per command)",
+                    "100")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
             .flag("--realtime", "run the servo loop SCHED_FIFO (root)");
       },

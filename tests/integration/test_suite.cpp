@@ -7,6 +7,7 @@
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
 #include "csv_table.hpp"
+#include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
 #include "suite_fixture.hpp"
 
@@ -117,6 +118,14 @@ TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
   }
   EXPECT_EQ(last_seq, 2001);
   EXPECT_GT(received, 0.5 * 2001);
+  // A state for every command taken, and one at least every 10 servo ticks (--idle-state-rate
+  // 100 at 1 kHz) when none arrives.
+  ASSERT_GT(state.rows, 1u);
+  for (std::size_t i = 1; i < state.rows; ++i) {
+    ASSERT_LE(state["commands_received"][i] - state["commands_received"][i - 1], 1) << i;
+    ASSERT_GE(state["tick"][i] - state["tick"][i - 1], 1) << i;
+    ASSERT_LE(state["tick"][i] - state["tick"][i - 1], 10) << i;
+  }
   for (std::size_t i = 0; i < state.rows; ++i)
     for (int a = 1; a <= 6; ++a) ASSERT_TRUE(std::isfinite(state["m" + std::to_string(a)][i]));
 }
@@ -179,7 +188,7 @@ void kill_and_restart(int domain, const std::string& victim) {
   ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
                              std::chrono::seconds(5), &st))
       << "the platform did not notice";
-  EXPECT_EQ(st.fault(), "actuator commands stopped");
+  EXPECT_EQ(service::text_of(st.fault()), "actuator commands stopped");
   // Settled and parked, on its own.
   ASSERT_TRUE(ins.wait_state(
       [](const msg::PlatformState& x) {
@@ -193,7 +202,7 @@ void kill_and_restart(int domain, const std::string& victim) {
   for (std::size_t i = 1; i < h.size(); ++i) {
     const double dt =
         static_cast<double>(h[i].header().stamp_ns() - h[i - 1].header().stamp_ns()) * 1e-9;
-    const auto ticks = static_cast<double>(h[i].header().seq() - h[i - 1].header().seq());
+    const auto ticks = static_cast<double>(h[i].tick() - h[i - 1].tick());
     for (std::size_t a = 0; a < 6; ++a) {
       ASSERT_TRUE(std::isfinite(h[i].setpoint()[a]) && std::isfinite(h[i].measured()[a]));
       ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),

@@ -10,4 +10,5 @@ motioncue_test(test_platform
           platform/test_geometry_yaml.cpp
   LIBS motioncue_platform motioncue_config)
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
-motioncue_test(test_service SOURCES service/test_step_guard.cpp LIBS motioncue_service)
+motioncue_test(test_service SOURCES service/test_step_guard.cpp service/test_convert.cpp
+               LIBS motioncue_service)

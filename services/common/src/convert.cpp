@@ -72,7 +72,7 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b) {
   s.measured(b.feedback.length);
   put(s.position(), b.pose.S);
   put(s.attitude(), b.pose.beta);
-  s.fault(b.fault);
+  set_text(s.fault(), b.fault);
   s.faults(b.faults);
 }
 

@@ -59,7 +59,7 @@ struct Recorder::Impl {
     for (int i = 1; i <= 6; ++i) cc.push_back("l" + std::to_string(i));
     for (const char* c : {"limited", "hard_mask", "fault", "hard_clips"}) cc.push_back(c);
     command_csv.header(cols(cc));
-    std::vector<std::string> sc{"mode"};
+    std::vector<std::string> sc{"tick", "mode"};
     for (int i = 1; i <= 6; ++i) sc.push_back("m" + std::to_string(i));
     for (const char* c : {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received",
                           "command_seq", "command_latency_ns"})
@@ -144,6 +144,7 @@ std::size_t Recorder::poll() {
   msg::PlatformState s;
   while (r.state.take(s)) {
     header(r.state_csv, s.header());
+    r.state_csv.value(static_cast<double>(s.tick()));
     r.state_csv.value(static_cast<unsigned>(s.mode()));
     values(r.state_csv, s.measured());
     values(r.state_csv, s.position());

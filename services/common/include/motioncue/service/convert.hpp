@@ -2,7 +2,11 @@
 // both, so the services stay thin.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cstring>
 #include <string>
+#include <string_view>
 
 #include "AircraftMotion.h"
 #include "Control.h"
@@ -13,6 +17,22 @@
 #include "motioncue/washout/washout_filter.hpp"
 
 namespace motioncue::service {
+
+// A text into a fixed IDL char array (plain types): NUL-terminated, cut to fit, the rest zero
+// (so equal texts give equal samples).
+template <std::size_t N>
+void set_text(std::array<char, N>& dst, std::string_view text) {
+  static_assert(N > 0);
+  const std::size_t n = std::min(text.size(), N - 1);
+  std::memcpy(dst.data(), text.data(), n);
+  std::fill(dst.begin() + static_cast<std::ptrdiff_t>(n), dst.end(), '\0');
+}
+// The text in a fixed IDL char array, up to its first NUL (or all of it if it has none).
+template <std::size_t N>
+std::string text_of(const std::array<char, N>& src) {
+  return std::string(
+      src.data(), static_cast<std::size_t>(std::find(src.begin(), src.end(), '\0') - src.begin()));
+}
 
 // Header of a sample derived from `from` (same sample time and origin), stamped now.
 void derive_header(msg::Header& h, const msg::Header& from, unsigned long long seq);

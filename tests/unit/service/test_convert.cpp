@@ -1,0 +1,60 @@
+#include <gtest/gtest.h>
+
+#include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/platform/motion_base.hpp"
+#include "motioncue/service/convert.hpp"
+
+namespace motioncue::service {
+namespace {
+
+TEST(Text, RoundTripsCutsToFitAndZeroFills) {
+  std::array<char, 8> a{};
+  a.fill('x');
+  set_text(a, "abc");
+  EXPECT_EQ(text_of(a), "abc");
+  for (std::size_t i = 3; i < a.size(); ++i) EXPECT_EQ(a[i], '\0') << i;
+  set_text(a, "0123456789");  // cut to 7 bytes and the NUL
+  EXPECT_EQ(text_of(a), "0123456");
+  EXPECT_EQ(a.back(), '\0');
+  set_text(a, "");
+  EXPECT_EQ(text_of(a), "");
+  a.fill('y');  // no NUL at all (a foreign writer): all of it, never past the end
+  EXPECT_EQ(text_of(a), "yyyyyyyy");
+}
+
+// The platform state carries the base's fault and refusal reasons in 64-byte arrays: every
+// reason the base gives fits whole.
+TEST(Text, EveryMotionBaseReasonFitsThePlatformState) {
+  const platform::Geometry g =
+      config::load_geometry(std::string(MOTIONCUE_CONFIG_DIR) + "/platform/default.yaml");
+  platform::SimulatedDriver driver(g, platform::park_lengths(g));
+  platform::MotionBase base(g, driver);
+  msg::PlatformState st;
+  std::vector<std::string> reasons;
+  auto keep = [&](bool ok, const std::string& why) {
+    if (!ok) reasons.push_back(why);
+  };
+  std::string why;
+  keep(base.park(&why), why);
+  keep(base.reset_fault(&why), why);
+  ASSERT_TRUE(base.engage());
+  keep(base.engage(&why), why);
+  for (int i = 0; i < 20000 && base.status().mode != platform::Mode::kEngaged; ++i) base.step(1e-3);
+  base.command(g.neutral);  // one command, then silence: it faults
+  for (int i = 0; i < 1000 && base.status().mode != platform::Mode::kFault; ++i) base.step(1e-3);
+  ASSERT_EQ(base.status().mode, platform::Mode::kFault);
+  reasons.push_back(base.status().fault);
+  keep(base.reset_fault(&why), why);  // still settling
+  keep(base.engage(&why), why);
+  ASSERT_GE(reasons.size(), 5u);
+  for (const auto& r : reasons) {
+    ASSERT_FALSE(r.empty());
+    set_text(st.last_motion_command_reason(), r);
+    EXPECT_EQ(text_of(st.last_motion_command_reason()), r);
+    set_text(st.fault(), r);
+    EXPECT_EQ(text_of(st.fault()), r);
+  }
+}
+
+}  // namespace
+}  // namespace motioncue::service
