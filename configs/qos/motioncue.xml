@@ -79,8 +79,11 @@
 
     <!-- Streams at loop rate, reliable (--streams reliable): every sample arrives, for
          recordings that must be complete (analysis, the offline-equivalence test). A history,
-         so a take() a little late loses nothing. The deadline
-         (four 500 Hz periods) is the same on both sides, so writers and readers match. -->
+         so a take() a little late loses nothing.
+         No DDS deadline on any stream: Fast DDS 2.9 re-arms an event-thread timer on every write
+         and every receipt under it, a thread wakeup per sample. Each reader keeps the streams'
+         deadline itself (bus::StreamWatch, 20 ms: four 500 Hz periods), and the platform's own
+         command watchdog settles the base when commands stop. -->
     <data_writer profile_name="stream">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
       <!-- A datagram lost on the wire is repaired within a heartbeat (20 ms), long before the
@@ -93,7 +96,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="stream">
@@ -104,7 +106,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_reader>
     <!-- The newest sample only: the platform's servo loop wants the latest command. -->
@@ -113,7 +114,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 
@@ -125,7 +125,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="stream_be">
@@ -133,7 +132,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_reader>
     <data_reader profile_name="stream_latest_be">
@@ -141,7 +139,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>0</sec><nanosec>20000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

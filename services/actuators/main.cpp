@@ -32,15 +32,10 @@ int run(cli::Args& args) {
   msg::PlatformPose pose;
   msg::ActuatorCommand cmd;
   unsigned long long seq = 0, limited = 0;
-  int misses_before = 0, misses_last = 0;
   service::StepGuard step_guard(dt_nominal);
   while (!bus::stop_requested()) {
     if (!pose_in.wait(std::chrono::milliseconds(100))) continue;
     while (pose_in.take(pose)) {
-      // Deadline misses between the first and the last sample: waiting for the stream to start,
-      // or after it ended, is no miss.
-      misses_last = pose_in.deadline_misses();
-      if (!step_guard.started()) misses_before = misses_last;
       const auto dt = step_guard.dt(pose.header().sample_time_s());
       if (!dt) continue;  // never step backwards
       const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
@@ -51,10 +46,10 @@ int run(cli::Args& args) {
     }
   }
   std::printf(
-      "%s: %llu commands, limiting acted in %llu, hard clips %llu, %d deadline misses while the "
+      "%s: %llu commands, limiting acted in %llu, hard clips %llu, %llu deadline misses while the "
       "stream ran\n",
       kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
-      misses_last - misses_before);
+      pose_in.deadline_misses());
   return 0;
 }
 

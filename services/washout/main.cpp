@@ -55,7 +55,6 @@ int run(cli::Args& args) {
   msg::ParamStatus status;
   unsigned long long seq = 0, samples = 0;
   double t_prev = 0;
-  int misses_before = 0, misses_last = 0;
   service::StepGuard step_guard(dt_nominal);
   bool was_limiting = true;
   std::int64_t next_status_ns = 0;
@@ -86,10 +85,6 @@ int run(cli::Args& args) {
     // 2. Aircraft samples, each in order.
     motion_in.wait(std::chrono::milliseconds(100));
     while (motion_in.take(m)) {
-      // Deadline misses between the first and the last sample: waiting for the stream to start,
-      // or after it ended, is no miss.
-      misses_last = motion_in.deadline_misses();
-      if (!step_guard.started()) misses_before = misses_last;
       const auto dt_or = step_guard.dt(m.header().sample_time_s());
       if (!dt_or) continue;  // not after the previous sample: never step backwards
       const double dt = *dt_or;
@@ -126,9 +121,9 @@ int run(cli::Args& args) {
   }
   std::printf(
       "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
-      "%d deadline misses while the stream ran\n",
+      "%llu deadline misses while the stream ran\n",
       kName, samples, static_cast<unsigned long long>(filter.rejected_steps()),
-      step_guard.clamped(), step_guard.out_of_order(), misses_last - misses_before);
+      step_guard.clamped(), step_guard.out_of_order(), motion_in.deadline_misses());
   return 0;
 }
 

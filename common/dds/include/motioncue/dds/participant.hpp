@@ -22,6 +22,7 @@
 #include <string>
 
 #include "motioncue/dds/runtime.hpp"
+#include "motioncue/dds/stream_watch.hpp"
 
 namespace motioncue::bus {
 
@@ -134,11 +135,15 @@ class Reader {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  // Next valid sample, without blocking. False when there is none.
+  // Next valid sample, without blocking. False when there is none. Each sample taken is noted
+  // by the stream watch (deadline_misses).
   bool take(T& out) {
     eprosima::fastdds::dds::SampleInfo info;
     while (r_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) return true;
+      if (info.valid_data) {
+        watch_.sample(monotonic_ns());
+        return true;
+      }
     return false;
   }
   // Blocks up to `timeout` for data (a WaitSet: wakes on arrival). Without the arrival
@@ -158,11 +163,10 @@ class Reader {
   std::int64_t last_arrival_ns() const {
     return listener_.arrival_ns.load(std::memory_order_acquire);
   }
-  int deadline_misses() const {
-    eprosima::fastdds::dds::RequestedDeadlineMissedStatus s;
-    r_->get_requested_deadline_missed_status(s);
-    return s.total_count;
-  }
+  // Stream deadline periods (kStreamDeadline) without a sample while the stream ran, counted
+  // at take(): meaningful for a reader that takes as samples arrive (waits, or polls faster than
+  // the deadline).
+  unsigned long long deadline_misses() const { return watch_.misses(); }
 
  private:
   struct ArrivalListener : eprosima::fastdds::dds::DataReaderListener {
@@ -175,6 +179,7 @@ class Reader {
   ArrivalListener listener_;
   eprosima::fastdds::dds::DataReader* r_ = nullptr;
   eprosima::fastdds::dds::WaitSet waitset_;
+  StreamWatch watch_;
 };
 
 template <class PubSubType>
