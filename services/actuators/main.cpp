@@ -1,8 +1,8 @@
 // motioncue-actuators: actuator transformation and soft limiting, stepped on each pose.
 //
-// Each cycle: wait (at most 100 ms) for platform poses; for each, in order: derive dt from the
-// sample times (guarded), inverse kinematics, soft, rate and hard limiting, forward kinematics
-// of the limited lengths, publish the actuator command.
+// Each platform pose, in order, on the thread that receives it: derive dt from the sample times
+// (guarded), inverse kinematics, soft, rate and hard limiting, forward kinematics of the
+// limited lengths, publish the actuator command.
 #include <cstdio>
 
 #include "PlatformPubSubTypes.h"
@@ -22,29 +22,30 @@ int run(cli::Args& args) {
   platform::ActuatorTransform transform(geometry);
 
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
-      part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(
       part, bus::topic::kActuatorCommand, part.stream_profile());
+  // Before the reader: its receiving thread inherits the priority (the DDS threads of the
+  // participant keep theirs).
   if (args.has("--realtime")) service::raise_loop_priority(kName);
-  service::announce_ready(kName);
 
-  msg::PlatformPose pose;
+  // Each pose, on the thread that receives it. Declared after all it uses, so it stops first.
   msg::ActuatorCommand cmd;
   unsigned long long seq = 0, limited = 0;
   service::StepGuard step_guard(dt_nominal);
-  while (!bus::stop_requested()) {
-    if (!pose_in.wait(std::chrono::milliseconds(100))) continue;
-    while (pose_in.take(pose)) {
-      const auto dt = step_guard.dt(pose.header().sample_time_s());
-      if (!dt) continue;  // never step backwards
-      const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
-      if (o.command.limited() != 0) ++limited;
-      service::fill_command(cmd, o, transform.hard_clips());
-      service::derive_header(cmd.header(), pose.header(), ++seq);
-      cmd_out.write(cmd);
-    }
-  }
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
+      part, bus::topic::kPlatformPose, part.stream_profile(), [&](const msg::PlatformPose& pose) {
+        const auto dt = step_guard.dt(pose.header().sample_time_s());
+        if (!dt) return;  // never step backwards
+        const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
+        if (o.command.limited() != 0) ++limited;
+        service::fill_command(cmd, o, transform.hard_clips());
+        service::derive_header(cmd.header(), pose.header(), ++seq);
+        cmd_out.write(cmd);
+      });
+  service::announce_ready(kName);
+  bus::wait_for_stop();
+  pose_in.stop();
+
   std::printf(
       "%s: %llu commands, limiting acted in %llu, hard clips %llu, %llu deadline misses while the "
       "stream ran\n",

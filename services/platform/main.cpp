@@ -41,9 +41,9 @@ int run(cli::Args& args) {
   // Participants first, then the loop thread's priority: DDS threads inherit the creator's.
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
-      part, bus::topic::kActuatorCommand, part.stream_profile(true), /*stamp_arrivals=*/true);
+      part, bus::topic::kActuatorCommand, part.stream_profile(true), /*listen=*/true);
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
-      part, bus::topic::kMotionCommand, "command");
+      part, bus::topic::kMotionCommand, "command", /*listen=*/true);
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
       part, bus::topic::kPlatformState, part.stream_profile());
   if (args.has("--realtime")) service::raise_loop_priority(kName);
@@ -109,7 +109,7 @@ int run(cli::Args& args) {
     last_mode = bs.mode;
     if (!(fresh || acked || mode_changed || tick - last_state_tick >= idle_ticks)) continue;
     last_state_tick = tick;  // 4
-    service::fill_state(st, bs);
+    service::fill_state(st, bs, base.achieved_pose());
     st.tick(tick);
     st.commands_received(received);
     st.header().seq(++seq);

@@ -1,15 +1,17 @@
 // motioncue-washout: the hybrid washout filter, stepped on each aircraft sample.
 //
-// Each cycle, in this order:
-//  1. new parameter targets? Validate the whole set; hand it to the eq. (5) rate limiter, or
-//     refuse it with a reason in the status (nothing changes then).
-//  2. wait (at most 100 ms) for aircraft samples; for each, in order: derive dt from the
+// Two threads share the filter and the limiter under one mutex:
+//  1. this one, woken by parameter targets or every 20 ms: new targets? Validate the whole set;
+//     hand it to the eq. (5) rate limiter, or refuse it with a reason in the status (nothing
+//     changes then);
+//  2. the sample reader's, for each aircraft sample in order as it arrives: derive dt from the
 //     sample times (guarded), step the rate limiter and push the effective set into the filter,
 //     step the filter, publish the platform pose. (Ramps advance with the samples: the
-//     washout's own loop rate.)
-//  3. publish the parameter status on a new target, when rate limiting starts or ends, and
-//     every 0.5 s, samples or not.
+//     washout's own loop rate.) No handoff to another thread: the lowest latency and CPU;
+//  3. this one again: publish the parameter status on a new target, when rate limiting starts
+//     or ends, and every 0.5 s, samples or not.
 #include <cstdio>
+#include <mutex>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
@@ -38,28 +40,50 @@ int run(cli::Args& args) {
   unsigned long long target_revision = 0;
 
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
-      part, bus::topic::kAircraftMotion, part.stream_profile());
   bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
       part, bus::topic::kParamTargets, "state");
   bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
       part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
       part, bus::topic::kParamStatus, "state");
+  // Before the sample reader: its receiving thread inherits the priority.
   if (args.has("--realtime")) service::raise_loop_priority(kName);
-  service::announce_ready(kName);
 
-  msg::AircraftMotion m;
+  // The filter and the limiter, shared by the sample thread (2) and this one (1, 3).
+  std::mutex m;
   msg::PlatformPose pose;
-  msg::ParamTargets targets;
-  msg::ParamStatus status;
   unsigned long long seq = 0, samples = 0;
   double t_prev = 0;
   service::StepGuard step_guard(dt_nominal);
+
+  // 2. Each aircraft sample, on the thread that receives it. Declared after all it uses, so it
+  // stops first.
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
+      part, bus::topic::kAircraftMotion, part.stream_profile(), [&](const msg::AircraftMotion& a) {
+        std::lock_guard<std::mutex> lk(m);
+        const auto dt_or = step_guard.dt(a.header().sample_time_s());
+        if (!dt_or) return;  // not after the previous sample: never step backwards
+        const double dt = *dt_or;
+        t_prev = a.header().sample_time_s();
+        if (limiter.limiting()) {  // eq. (5) at the loop rate, then into the filter
+          limiter.step(dt);
+          filter.set_params(limiter.effective());
+        }
+        filter.step(service::washout_input(a), dt);
+        service::fill_pose(pose, filter.output(), filter.rejected_steps());
+        service::derive_header(pose.header(), a.header(), ++seq);
+        pose_out.write(pose);
+        ++samples;
+      });
+  service::announce_ready(kName);
+
+  msg::ParamTargets targets;
+  msg::ParamStatus status;
   bool was_limiting = true;
   std::int64_t next_status_ns = 0;
-
   while (!bus::stop_requested()) {
+    targets_in.wait(std::chrono::milliseconds(20));
+    std::lock_guard<std::mutex> lk(m);
     // 1. Parameter targets (validated as a whole set, applied whole or refused).
     bool status_due = false;
     while (targets_in.take(targets)) {
@@ -82,24 +106,6 @@ int run(cli::Args& args) {
       status_due = true;
     }
 
-    // 2. Aircraft samples, each in order.
-    motion_in.wait(std::chrono::milliseconds(100));
-    while (motion_in.take(m)) {
-      const auto dt_or = step_guard.dt(m.header().sample_time_s());
-      if (!dt_or) continue;  // not after the previous sample: never step backwards
-      const double dt = *dt_or;
-      t_prev = m.header().sample_time_s();
-      if (limiter.limiting()) {  // eq. (5) at the loop rate, then into the filter
-        limiter.step(dt);
-        filter.set_params(limiter.effective());
-      }
-      filter.step(service::washout_input(m), dt);
-      service::fill_pose(pose, filter.output(), filter.rejected_steps());
-      service::derive_header(pose.header(), m.header(), ++seq);
-      pose_out.write(pose);
-      ++samples;
-    }
-
     // 3. Parameter status.
     const std::int64_t now = bus::monotonic_ns();
     if (status_due || limiter.limiting() != was_limiting || now >= next_status_ns) {
@@ -119,6 +125,7 @@ int run(cli::Args& args) {
       was_limiting = limiter.limiting();
     }
   }
+  motion_in.stop();
   std::printf(
       "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
       "%llu deadline misses while the stream ran\n",

@@ -38,6 +38,10 @@ void install_shutdown_handlers() {
 bool stop_requested() {
   return g_stop.load();
 }
+void wait_for_stop() {
+  while (!g_stop.load()) sleep_until_ns(monotonic_ns() + 50'000'000);
+}
+
 void request_stop() {
   g_stop.store(true);
 }

@@ -177,8 +177,16 @@ const BaseStatus& MotionBase::step(double dt) {
     st_.setpoint[i] = std::clamp(ref_[i].x, g_.min_length, g_.max_length);
   driver_.write(st_.setpoint, dt);
   st_.feedback = driver_.read();
-  st_.pose = fk_.solve(st_.feedback.length).pose;
+  pose_current_ = false;
   return st_;
+}
+
+const Pose& MotionBase::achieved_pose() {
+  if (!pose_current_) {
+    pose_ = fk_.solve(st_.feedback.length).pose;
+    pose_current_ = true;
+  }
+  return pose_;
 }
 
 }  // namespace motioncue::platform

@@ -66,12 +66,12 @@ platform::Lengths lengths_of(const msg::ActuatorCommand& c) {
   return c.length();
 }
 
-void fill_state(msg::PlatformState& s, const platform::BaseStatus& b) {
+void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose) {
   s.mode(static_cast<uint8_t>(b.mode));
   s.setpoint(b.setpoint);
   s.measured(b.feedback.length);
-  put(s.position(), b.pose.S);
-  put(s.attitude(), b.pose.beta);
+  put(s.position(), pose.S);
+  put(s.attitude(), pose.beta);
   set_text(s.fault(), b.fault);
   s.faults(b.faults);
 }

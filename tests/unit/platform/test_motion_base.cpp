@@ -99,8 +99,16 @@ TEST(MotionBase, EngageFollowParkNeverSteps) {
   // Follows commands; a first command away from neutral is ramped, not stepped.
   for (int k = 0; k < 4000; ++k) rec.tick([&](int) { base.command(commanded(g, 0.5 + k * kDt)); });
   EXPECT_EQ(base.status().mode, Mode::kEngaged);
-  const Pose achieved = base.status().pose;
+  const Pose achieved = base.achieved_pose();
   EXPECT_GT(achieved.S.norm(), 0.01);  // the servo tracks the commanded motion
+  // The achieved pose is that of the measured lengths, and follows each tick.
+  const Lengths back = inverse_kinematics(g, achieved);
+  for (std::size_t i = 0; i < kNumActuators; ++i)
+    EXPECT_NEAR(back[i], base.status().feedback.length[i], 1e-9);
+  rec.tick([&](int) { base.command(commanded(g, 0.5 + 4000 * kDt)); });
+  const Lengths next = inverse_kinematics(g, base.achieved_pose());
+  for (std::size_t i = 0; i < kNumActuators; ++i)
+    EXPECT_NEAR(next[i], base.status().feedback.length[i], 1e-9);
 
   ASSERT_TRUE(base.park());  // mid-motion: settle from the present speed and acceleration
   EXPECT_EQ(base.status().mode, Mode::kSettling);

@@ -16,8 +16,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -113,37 +115,55 @@ class Writer {
 template <class T, class PubSubType>
 class Reader {
  public:
-  // stamp_arrivals: a listener records the monotonic time each sample arrives (for latency);
-  // it does nothing else, and samples are still taken in the caller's loop thread.
+  // listen: a listener notes each arrival: its monotonic time (last_arrival_ns, for latency),
+  // and that there is something to take, so that take() in a loop polling faster than samples
+  // come skips the DDS call (locks and all) when nothing arrived. Samples are still taken in
+  // the caller's thread.
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
-         bool stamp_arrivals = false)
-      : p_(p) {
-    using eprosima::fastdds::dds::StatusMask;
-    r_ = p.subscriber()->create_datareader_with_profile(
-        p.topic<PubSubType>(topic_name), profile, stamp_arrivals ? &listener_ : nullptr,
-        stamp_arrivals ? StatusMask::data_available() : StatusMask::none());
-    if (r_ == nullptr)
-      throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
-                               profile);
-    r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
-    waitset_.attach_condition(r_->get_statuscondition());
+         bool listen = false)
+      : p_(p), listener_(*this), listening_(listen) {
+    create(topic_name, profile, listen);
+  }
+  // Each valid sample, as it arrives, to on_sample, called on the Fast DDS thread that received
+  // it (a listener), in order: no take() and wait() in a thread of the caller's, so one thread
+  // wakeup less per sample, in CPU and in latency. on_sample must be quick, must not block,
+  // and must guard whatever it shares with other threads. take() and wait() are not for such a
+  // reader. After stop() (or the destructor) returns, on_sample is not running and never runs
+  // again, and what it wrote is visible to the caller.
+  using OnSample = std::function<void(const T&)>;
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile,
+         OnSample on_sample)
+      : p_(p), listener_(*this), on_sample_(std::move(on_sample)), listening_(true) {
+    create(topic_name, profile, true);
   }
   ~Reader() {
+    stop();
     waitset_.detach_condition(r_->get_statuscondition());
     p_.subscriber()->delete_datareader(r_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  // No more on_sample calls (see the constructor); idempotent.
+  void stop() {
+    std::lock_guard<std::mutex> lk(listener_.m);
+    listener_.enabled = false;
+  }
+
   // Next valid sample, without blocking. False when there is none. Each sample taken is noted
   // by the stream watch (deadline_misses).
   bool take(T& out) {
+    // Each arrival is counted after its sample is in the reader's history: when the count is
+    // the one a take that found nothing saw, there is nothing new.
+    const std::uint64_t arrived = listener_.arrivals.load(std::memory_order_acquire);
+    if (listening_ && !on_sample_ && arrived == drained_at_) return false;
     eprosima::fastdds::dds::SampleInfo info;
     while (r_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data) {
         watch_.sample(monotonic_ns());
         return true;
       }
+    drained_at_ = arrived;
     return false;
   }
   // Blocks up to `timeout` for data (a WaitSet: wakes on arrival). Without the arrival
@@ -169,14 +189,38 @@ class Reader {
   unsigned long long deadline_misses() const { return watch_.misses(); }
 
  private:
-  struct ArrivalListener : eprosima::fastdds::dds::DataReaderListener {
+  void create(const std::string& topic_name, const std::string& profile, bool listen) {
+    using eprosima::fastdds::dds::StatusMask;
+    r_ = p_.subscriber()->create_datareader_with_profile(
+        p_.topic<PubSubType>(topic_name), profile, listen ? &listener_ : nullptr,
+        listen ? StatusMask::data_available() : StatusMask::none());
+    if (r_ == nullptr)
+      throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
+                               profile);
+    r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
+    waitset_.attach_condition(r_->get_statuscondition());
+  }
+  struct Listener : eprosima::fastdds::dds::DataReaderListener {
+    explicit Listener(Reader& r) : reader(r) {}
+    Reader& reader;
     std::atomic<std::int64_t> arrival_ns{0};
+    std::atomic<std::uint64_t> arrivals{0};
+    std::mutex m;  // held while on_sample runs
+    bool enabled = true;
     void on_data_available(eprosima::fastdds::dds::DataReader*) override {
       arrival_ns.store(monotonic_ns(), std::memory_order_release);
+      arrivals.fetch_add(1, std::memory_order_release);
+      if (!reader.on_sample_) return;
+      std::lock_guard<std::mutex> lk(m);
+      while (enabled && reader.take(reader.sample_)) reader.on_sample_(reader.sample_);
     }
   };
   Participant& p_;
-  ArrivalListener listener_;
+  Listener listener_;
+  OnSample on_sample_;
+  bool listening_;
+  std::uint64_t drained_at_ = ~std::uint64_t{0};  // arrivals when a take last found nothing
+  T sample_;                                      // the listener thread's
   eprosima::fastdds::dds::DataReader* r_ = nullptr;
   eprosima::fastdds::dds::WaitSet waitset_;
   StreamWatch watch_;

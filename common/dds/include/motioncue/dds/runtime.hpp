@@ -14,6 +14,8 @@ void sleep_until_ns(std::int64_t t_ns);
 // Installs SIGINT/SIGTERM handlers that set the flag; stop_requested() polls it.
 void install_shutdown_handlers();
 bool stop_requested();
+// Blocks until stop is requested (checks every 50 ms: a signal handler can notify nothing).
+void wait_for_stop();
 void request_stop();
 
 }  // namespace motioncue::bus

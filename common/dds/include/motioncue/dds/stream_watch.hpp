@@ -7,6 +7,7 @@
 // reader notes the monotonic time of each sample it takes; at most one clock read per sample.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 
@@ -24,19 +25,21 @@ class StreamWatch {
   // is k misses, as a DDS deadline timer firing every period without a sample would count them.
   void sample(std::int64_t now_ns) {
     if (last_ns_ != kNever && now_ns > last_ns_)
-      misses_ += static_cast<unsigned long long>((now_ns - last_ns_) / period_ns_);
+      misses_.fetch_add(static_cast<unsigned long long>((now_ns - last_ns_) / period_ns_),
+                        std::memory_order_relaxed);
     last_ns_ = now_ns;
   }
   // Misses between the first sample and the last: waiting for a stream to start, or silence
   // after it ended, is none (until it resumes).
-  unsigned long long misses() const { return misses_; }
+  // (Readable from any thread; sample() is for the one thread that takes.)
+  unsigned long long misses() const { return misses_.load(std::memory_order_relaxed); }
   bool started() const { return last_ns_ != kNever; }
 
  private:
   static constexpr std::int64_t kNever = INT64_MIN;
   std::int64_t period_ns_;
   std::int64_t last_ns_ = kNever;
-  unsigned long long misses_ = 0;
+  std::atomic<unsigned long long> misses_{0};
 };
 
 }  // namespace motioncue::bus

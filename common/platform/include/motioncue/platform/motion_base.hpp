@@ -62,7 +62,6 @@ struct BaseStatus {
   Mode mode = Mode::kParked;
   Lengths setpoint{};  // m: what was written to the driver
   DriverFeedback feedback;
-  Pose pose;  // achieved pose, forward kinematics of the measured lengths
   std::string fault;
   std::uint64_t faults = 0;
 };
@@ -83,6 +82,9 @@ class MotionBase {
   // One servo tick.
   const BaseStatus& step(double dt);
   const BaseStatus& status() const { return st_; }
+  // The achieved pose: forward kinematics of the measured lengths, solved when asked (at most
+  // once per tick; the servo loop needs it only for the state it publishes).
+  const Pose& achieved_pose();
 
  private:
   void start_profile(const std::vector<Lengths>& targets);
@@ -94,6 +96,8 @@ class MotionBase {
   ActuatorDriver& driver_;
   ForwardKinematics fk_;
   BaseStatus st_;
+  Pose pose_;
+  bool pose_current_ = false;
   std::array<LengthTracker, kNumActuators> ref_{};  // the reference written to the driver
   std::vector<Lengths> targets_;                    // profile segments still to run
   bool braking_ = false;                            // bringing the reference to rest first

@@ -43,7 +43,8 @@ platform::Pose pose_of(const msg::PlatformPose& p);
 void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
                   unsigned long long hard_clips);
 platform::Lengths lengths_of(const msg::ActuatorCommand& c);
-void fill_state(msg::PlatformState& s, const platform::BaseStatus& b);
+// `pose`: the achieved pose (MotionBase::achieved_pose).
+void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose);
 
 // Every schema parameter by name, SI.
 void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p);

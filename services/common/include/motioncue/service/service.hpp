@@ -24,7 +24,9 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                  const std::function<int(cli::Args&)>& run);
 
 // SCHED_FIFO for the calling (loop) thread, after the participant exists: Fast DDS threads
-// inherit the creator's class, so only the loop thread is raised. Warns and goes on without.
+// inherit the creator's class, so only the loop thread is raised, and the receiving threads of
+// readers created after it (those that process their samples on it). Warns and goes on
+// without.
 void raise_loop_priority(const std::string& name, int priority = 80);
 
 // The nominal loop step from --rate (HZ, > 0), s.
