@@ -11,3 +11,7 @@ target_link_libraries(test_supervisory PRIVATE motioncue_service motioncue_test_
 add_dependencies(test_supervisory motioncue-console motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-supervisor motioncue-record)
 gtest_discover_tests(test_supervisory DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+
+add_executable(test_bus test_bus.cpp)
+target_link_libraries(test_bus PRIVATE motioncue_dds motioncue_test_support motioncue_warnings)
+gtest_discover_tests(test_bus DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)

@@ -1,0 +1,109 @@
+// The bus layer's readers, in one process over loopback (Fast DDS may deliver in-process, on
+// the writer's thread: the contracts below hold either way). Each test its own domain.
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "PlatformPubSubTypes.h"
+#include "motioncue/dds/participant.hpp"
+
+namespace motioncue::bus {
+namespace {
+
+ParticipantOptions options(int domain, const char* name) {
+  ParticipantOptions o;
+  o.domain = domain;
+  o.qos_file = std::string(MOTIONCUE_CONFIG_DIR) + "/qos/motioncue.xml";
+  o.name = name;
+  o.reliable_streams = true;  // every sample, so that counts are exact
+  return o;
+}
+
+template <class Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+using PoseWriter = Writer<msg::PlatformPose, msg::PlatformPosePubSubType>;
+using PoseReader = Reader<msg::PlatformPose, msg::PlatformPosePubSubType>;
+
+void write_seq(PoseWriter& w, unsigned long long seq) {
+  msg::PlatformPose p;
+  p.header().seq(seq);
+  ASSERT_TRUE(w.write(p));
+}
+
+TEST(Bus, AnOnSampleReaderGetsEverySampleInOrderAndNothingOnceStopped) {
+  Participant pub(options(31, "test-pub")), sub(options(31, "test-sub"));
+  PoseWriter w(pub, topic::kPlatformPose, pub.stream_profile());
+  std::mutex m;
+  std::vector<unsigned long long> got;
+  PoseReader r(sub, topic::kPlatformPose, sub.stream_profile(), [&](const msg::PlatformPose& p) {
+    std::lock_guard<std::mutex> lk(m);
+    got.push_back(p.header().seq());
+  });
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1 && r.matched() == 1; }));
+  for (unsigned long long k = 1; k <= 200; ++k) {
+    ASSERT_NO_FATAL_FAILURE(write_seq(w, k));
+    if (k % 50 == 0) {
+      ASSERT_TRUE(w.wait_for_acks(std::chrono::seconds(5)));
+    }
+  }
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> lk(m);
+    return got.size() >= 200;
+  }));
+  r.stop();
+  {
+    std::lock_guard<std::mutex> lk(m);
+    ASSERT_EQ(got.size(), 200u);
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], i + 1);
+  }
+  for (unsigned long long k = 201; k <= 250; ++k) ASSERT_NO_FATAL_FAILURE(write_seq(w, k));
+  w.wait_for_acks(std::chrono::seconds(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::lock_guard<std::mutex> lk(m);
+  EXPECT_EQ(got.size(), 200u) << "on_sample ran after stop()";
+}
+
+TEST(Bus, AListeningReaderTakesWhatArrivedAndCountsMissedDeadlines) {
+  Participant pub(options(32, "test-pub")), sub(options(32, "test-sub"));
+  PoseWriter w(pub, topic::kPlatformPose, pub.stream_profile());
+  PoseReader r(sub, topic::kPlatformPose, sub.stream_profile(), /*listen=*/true);
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1 && r.matched() == 1; }));
+  msg::PlatformPose p;
+  EXPECT_FALSE(r.take(p));
+  EXPECT_EQ(r.last_arrival_ns(), 0);
+
+  ASSERT_NO_FATAL_FAILURE(write_seq(w, 1));
+  ASSERT_TRUE(eventually([&] { return r.take(p); }));
+  EXPECT_EQ(p.header().seq(), 1u);
+  EXPECT_GT(r.last_arrival_ns(), 0);
+  EXPECT_FALSE(r.take(p));  // nothing new: no DDS call, and no sample
+
+  for (unsigned long long k = 2; k <= 4; ++k) ASSERT_NO_FATAL_FAILURE(write_seq(w, k));
+  std::vector<unsigned long long> got;
+  ASSERT_TRUE(eventually([&] {
+    while (r.take(p)) got.push_back(p.header().seq());
+    return got.size() >= 3;
+  }));
+  EXPECT_EQ(got, (std::vector<unsigned long long>{2, 3, 4}));
+  EXPECT_EQ(r.deadline_misses(), 0u);  // the samples came within the 20 ms deadline
+
+  // A writer silent for five deadlines, then back: the reader counts the periods it missed.
+  std::this_thread::sleep_for(5 * kStreamDeadline);
+  ASSERT_NO_FATAL_FAILURE(write_seq(w, 5));
+  ASSERT_TRUE(eventually([&] { return r.take(p); }));
+  EXPECT_GE(r.deadline_misses(), 3u);
+  EXPECT_LE(r.deadline_misses(), 10u);
+}
+
+}  // namespace
+}  // namespace motioncue::bus
