@@ -3,13 +3,15 @@
 // Interactive (no subcommand): a status bar on the terminal's first line, always on screen
 // (motion mode, active set, pilot, schedule phase, rate limiting) and a bell every second while
 // any parameter is being rate limited; below it the menu: display or change any parameter, load
-// a complete set from file, store the complete set to file, engage, park, reset a fault.
+// a complete set from file, store the complete set to file, engage, park, reset a fault, freeze
+// and resume the flight.
 // Emergency shutdown as in the paper: Enter with no answer returns to the main menu; Enter with
 // no answer at the main menu stops the motion (EMERGENCY_STOP straight to the platform, not via
 // the supervisor) while the rest of the simulation goes on.
 //
 // For scripts: status, list, get NAME, set NAME VALUE, load FILE, store FILE, engage, park,
-// estop, reset. Exit 0 done, 1 refused or failed (with the reason), 2 bad usage, 3 no answer.
+// estop, reset, freeze, resume. Exit 0 done, 1 refused or failed (with the reason), 2 bad usage, 3
+// no answer.
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -20,6 +22,7 @@
 #include <mutex>
 #include <thread>
 
+#include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/config_error.hpp"
@@ -41,7 +44,9 @@ struct View {
   msg::ParamStatus status;
   msg::SupervisorStatus supervisor;
   msg::PlatformState platform;
-  bool have_targets = false, have_status = false, have_supervisor = false, have_platform = false;
+  msg::FlightPhase phase;
+  bool have_targets = false, have_status = false, have_supervisor = false, have_platform = false,
+       have_phase = false;
 };
 
 class Station {
@@ -52,8 +57,10 @@ class Station {
         status_(part_, bus::topic::kParamStatus, "state"),
         supervisor_(part_, bus::topic::kSupervisorStatus, "state"),
         platform_(part_, bus::topic::kPlatformState, part_.stream_profile()),
+        phase_(part_, bus::topic::kFlightPhase, "state"),
         requests_(part_, bus::topic::kParamRequest, "command"),
-        motion_(part_, bus::topic::kMotionCommand, "command") {
+        motion_(part_, bus::topic::kMotionCommand, "command"),
+        flight_(part_, bus::topic::kFlightCommand, "command") {
     // Ids unique across console runs: wall-clock microseconds.
     next_id_ =
         static_cast<unsigned long long>(std::chrono::duration_cast<std::chrono::microseconds>(
@@ -71,6 +78,8 @@ class Station {
     while (supervisor_.take(ss)) view_.supervisor = ss, view_.have_supervisor = true;
     msg::PlatformState ps;
     while (platform_.take(ps)) view_.platform = ps, view_.have_platform = true;
+    msg::FlightPhase f;
+    while (phase_.take(f)) view_.phase = f, view_.have_phase = true;
   }
   View view() {
     std::lock_guard<std::mutex> lk(m_);
@@ -93,6 +102,16 @@ class Station {
       return v.have_supervisor && v.supervisor.last_request_id() == id
                  ? std::optional<std::pair<bool, std::string>>(
                        {v.supervisor.last_request_accepted(), v.supervisor.last_request_reason()})
+                 : std::nullopt;
+    });
+  }
+  // A flight command (freeze, resume) to the flight model: 0 done, 3 no answer.
+  int flight(msg::FlightCommandKind kind, std::string* reason) {
+    msg::FlightCommand c;
+    c.kind(kind);
+    return send_acked(flight_, c, "flight model", reason, [](const View& v, unsigned long long id) {
+      return v.have_phase && v.phase.last_command_id() == id
+                 ? std::optional<std::pair<bool, std::string>>({true, std::string()})
                  : std::nullopt;
     });
   }
@@ -144,8 +163,10 @@ class Station {
   bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status_;
   bus::Reader<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> supervisor_;
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> platform_;
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase_;
   bus::Writer<msg::ParamRequest, msg::ParamRequestPubSubType> requests_;
   bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> motion_;
+  bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flight_;
   std::mutex m_;
   View view_;
   unsigned long long next_id_ = 0;
@@ -170,6 +191,7 @@ std::string status_line(const View& v) {
   if (v.have_platform && v.platform.fault()[0] != '\0')
     mode += " (" + service::text_of(v.platform.fault()) + ")";
   std::string s = "MOTION " + mode;
+  if (v.have_phase && v.phase.frozen()) s += " | FLIGHT FROZEN";
   s += " | set " + (v.have_supervisor ? v.supervisor.active_set() : std::string("?"));
   s += " | pilot " + (v.have_supervisor ? v.supervisor.pilot() : std::string("?"));
   s += " | phase " + (v.have_supervisor ? v.supervisor.schedule_phase() : std::string("?"));
@@ -256,6 +278,13 @@ int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostr
   return rc;
 }
 
+int do_flight(Station& st, msg::FlightCommandKind k, const char* what, std::ostream& out) {
+  std::string reason;
+  const int rc = st.flight(k, &reason);
+  out << (rc == 0 ? std::string(what) : "no answer: " + reason) << "\n";
+  return rc;
+}
+
 void describe(const View& v, const washout::ParamSpec& s, std::ostream& out) {
   const auto eff = value_of(v.status.effective(), s.name),
              tgt = value_of(v.targets.params(), s.name);
@@ -275,8 +304,11 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
   };
   if (cmd == "status") {
     need(0);
-    st.wait([](const View& v) { return v.have_platform && v.have_supervisor && v.have_status; },
-            std::chrono::seconds(3));
+    st.wait(
+        [](const View& v) {
+          return v.have_platform && v.have_supervisor && v.have_status && v.have_phase;
+        },
+        std::chrono::seconds(3));
     const View v = st.view();
     std::cout << status_line(v) << "\n";
     return v.have_platform || v.have_supervisor ? 0 : 3;
@@ -309,6 +341,10 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
            do_motion(st, msg::MotionCommandKind::EMERGENCY_STOP, "MOTION STOPPED", std::cout);
   if (cmd == "reset")
     return need(0), do_motion(st, msg::MotionCommandKind::RESET_FAULT, "fault reset", std::cout);
+  if (cmd == "freeze")
+    return need(0), do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", std::cout);
+  if (cmd == "resume")
+    return need(0), do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", std::cout);
   throw cli::UsageError("unknown subcommand '" + cmd + "' (see --help)");
 }
 
@@ -389,6 +425,7 @@ int interactive(Station& st) {
       "  2  load a complete set from file\n"
       "  3  store the complete set to file\n"
       "  4  engage motion      5  park motion      6  reset a fault\n"
+      "  7  freeze the flight  8  resume the flight\n"
       "  q  quit the console (motion goes on)\n"
       "  Enter alone stops the motion.\n";
   while (true) {
@@ -440,6 +477,10 @@ int interactive(Station& st) {
       do_motion(st, msg::MotionCommandKind::PARK, "parking", out);
     } else if (*choice == "6") {
       do_motion(st, msg::MotionCommandKind::RESET_FAULT, "fault reset", out);
+    } else if (*choice == "7") {
+      do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", out);
+    } else if (*choice == "8") {
+      do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", out);
     } else {
       out << "no such choice '" << *choice << "'\n";
     }
@@ -469,6 +510,7 @@ int main(int argc, char** argv) {
             "  load FILE.yaml       make a complete set the target\n"
             "  store FILE.yaml      write the complete target set to a file\n"
             "  engage | park | estop | reset    motion commands, straight to the platform\n"
+            "  freeze | resume      freeze the flight (the cues fade to rest) or resume it\n"
             "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 no answer");
       },
       run);

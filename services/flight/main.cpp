@@ -1,13 +1,17 @@
 // motioncue-flight: the flight/turbulence model stub, the clock of the pipeline.
 //
 // The scenario's track is made once at start (plain formulas and filters, seeded). Then, each
-// period on absolute deadlines: publish aircraft motion sample k, and the flight phase when a
-// flag changes. Optionally it first waits for its subscribers, so that no sample is lost.
+// period on absolute deadlines: carry out the instructor's flight commands (freeze, resume:
+// offline::FlightFreeze fades the cues to rest and back, and the track holds its sample while
+// frozen, sample time running on), publish aircraft motion sample k, and the flight phase when
+// a flag changes or a command was carried out (its ack). Optionally it first waits for its
+// subscribers, so that no sample is lost.
 #include <cstdio>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
+#include "motioncue/offline/freeze.hpp"
 #include "motioncue/service/service.hpp"
 
 using namespace motioncue;
@@ -34,6 +38,8 @@ void dump_track(const std::string& path, const offline::Track& t) {
 int run(cli::Args& args) {
   const double rate = args.get_double("--rate");
   if (!(rate >= 10 && rate <= 5000)) throw cli::UsageError("--rate must be in [10, 5000] Hz");
+  const double fade = args.get_double("--freeze-fade");
+  if (!(fade > 0 && fade <= 30)) throw cli::UsageError("--freeze-fade must be in (0, 30] s");
   const config::FlightScenario sc = config::load_flight_scenario(args.get("--scenario"), rate);
   const auto& samples = sc.flight.track.samples;
   if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
@@ -44,6 +50,8 @@ int run(cli::Args& args) {
       part, bus::topic::kAircraftMotion, part.stream_profile());
   bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(
       part, bus::topic::kFlightPhase, "state");
+  bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in(
+      part, bus::topic::kFlightCommand, "command", /*listen=*/true);
   service::announce_ready(kName);
 
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
@@ -62,6 +70,9 @@ int run(cli::Args& args) {
   unsigned long long late = 0;
   const bool repeat = args.has("--repeat");
   double t_offset = 0;
+  offline::FlightFreeze freeze(fade);
+  unsigned long long held_ticks = 0;  // periods the track held its sample (frozen)
+  msg::FlightCommand fc;
   std::int64_t deadline = bus::monotonic_ns();
   std::size_t k = 0;
   bool first = true;
@@ -72,12 +83,25 @@ int run(cli::Args& args) {
       t_offset += static_cast<double>(samples.size()) / rate;
     }
     bus::sleep_until_ns(deadline);
-    const offline::AircraftSample& s = samples[k];
+    bool acked = false;
+    while (commands_in.take(fc)) {
+      if (fc.kind() == msg::FlightCommandKind::FREEZE)
+        freeze.freeze();
+      else
+        freeze.resume();
+      phase.last_command_id(fc.id());
+      acked = true;
+      std::printf("%s: %s from %s\n", kName,
+                  fc.kind() == msg::FlightCommandKind::FREEZE ? "frozen" : "resumed",
+                  fc.source().c_str());
+      std::fflush(stdout);
+    }
+    const offline::AircraftSample s = freeze.step(samples[k], 1.0 / rate);
     const offline::InfoSample& info = sc.flight.info[k];
     const std::int64_t now = bus::monotonic_ns();
     if (now > deadline + period_ns / 2) ++late;
     m.header().seq(m.header().seq() + 1);
-    m.header().sample_time_s(s.t + t_offset);
+    m.header().sample_time_s(s.t + t_offset + static_cast<double>(held_ticks) / rate);
     m.header().origin_stamp_ns(now);
     m.header().stamp_ns(now);
     for (std::size_t i = 0; i < 3; ++i) {
@@ -88,16 +112,20 @@ int run(cli::Args& args) {
     m.airspeed_mps(info.airspeed);
     m.altitude_m(info.altitude);
     motion_out.write(m);
-    if (first || s.on_ground != phase.on_ground() || s.touchdown != phase.touchdown() ||
+    if (first || acked || s.on_ground != phase.on_ground() || s.touchdown != phase.touchdown() ||
         s.turbulence != phase.turbulence_level()) {
       phase.header() = m.header();
       phase.on_ground(s.on_ground);
       phase.touchdown(s.touchdown);
       phase.turbulence_level(s.turbulence);
+      phase.frozen(freeze.frozen());
       phase_out.write(phase);
       first = false;
     }
-    ++k;
+    if (freeze.track_runs())
+      ++k;
+    else
+      ++held_ticks;
     deadline += period_ns;
   }
   motion_out.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
@@ -120,7 +148,9 @@ int main(int argc, char** argv) {
                     "0")
             .option("--dump-track", "FILE.csv",
                     "also write the scenario's input track (offline runner format)")
-            .flag("--repeat", "start the scenario again at its end, time running on");
+            .flag("--repeat", "start the scenario again at its end, time running on")
+            .option("--freeze-fade", "S",
+                    "how long the cues take to fade to rest on a freeze, and back on resume", "1");
       },
       run);
 }

@@ -2,11 +2,16 @@
 // switching on the touchdown flag, and invalid requests refused without effect.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <thread>
 
+#include "AircraftMotionPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
 #include "csv_table.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/dds/participant.hpp"
+#include "motioncue/math/frames.hpp"
 #include "suite_fixture.hpp"
 
 namespace motioncue::test {
@@ -16,6 +21,17 @@ const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
 
 std::string console(int domain, const std::string& words) {
   return bin("motioncue-console") + " --domain " + std::to_string(domain) + " " + words;
+}
+
+// Polls `console status` until its line shows `text`, for up to `timeout`.
+bool status_shows(int domain, const std::string& text,
+                  std::chrono::seconds timeout = std::chrono::seconds(60)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  do {
+    if (run_command(console(domain, "status")).output.find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  } while (std::chrono::steady_clock::now() < end);
+  return false;
 }
 
 // A tmux server of the test's own (its own socket), killed at the end.
@@ -180,14 +196,7 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
 TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
   Suite s(29, "estop");
   s.start_ready("platform", {"--engage"});  // no supervisor, no washout: only the base
-  ASSERT_TRUE([&] {
-    for (int i = 0; i < 300; ++i) {
-      if (run_command(console(29, "status")).output.find("MOTION ENGAGED") != std::string::npos)
-        return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return false;
-  }()) << "the base did not engage";
+  ASSERT_TRUE(status_shows(29, "MOTION ENGAGED")) << "the base did not engage";
   const auto r = run_command(console(29, "estop"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("MOTION STOPPED"), std::string::npos);
@@ -195,6 +204,72 @@ TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
   EXPECT_TRUE(st.output.find("SETTLING") != std::string::npos ||
               st.output.find("PARKED") != std::string::npos)
       << st.output;
+}
+
+// Freeze from the console: the flight holds, its cues fade to rest and level within the fade
+// (1 s), sample time running on, the platform engaged and following; resume brings the track
+// back.
+TEST(Console, FreezeFadesTheCuesToRestAndResumeBringsThemBack) {
+  Suite s(33, "freeze");
+  start_running_suite(s, {"--params", washout_config("AW4G")});
+  bus::ParticipantOptions o;
+  o.domain = 33;
+  o.qos_file = kConfigs + "/qos/motioncue.xml";
+  o.name = "test-freeze";
+  bus::Participant part(o);
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion(
+      part, bus::topic::kAircraftMotion, part.stream_profile());
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
+      part, bus::topic::kPlatformState, part.stream_profile());
+  ASSERT_TRUE(status_shows(33, "MOTION ENGAGED")) << "the suite did not engage";
+
+  auto at_rest = [](const msg::AircraftMotion& m) {
+    return m.specific_force()[0] == 0 && m.specific_force()[1] == 0 &&
+           m.specific_force()[2] == -kGravity && m.body_rate()[0] == 0 && m.body_rate()[1] == 0 &&
+           m.body_rate()[2] == 0;
+  };
+  int engaged_states = 0, other_states = 0;
+  double last_t = -1;
+  bool time_ran_on = true;
+  // Reads for up to `timeout` until `n` samples in a row satisfy `pred`.
+  auto until_run_of = [&](int n, const std::function<bool(const msg::AircraftMotion&)>& pred,
+                          std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int run = 0;
+    msg::AircraftMotion m;
+    msg::PlatformState ps;
+    while (std::chrono::steady_clock::now() < end) {
+      while (state.take(ps)) (ps.mode() == 2 ? engaged_states : other_states)++;
+      while (motion.take(m)) {
+        time_ran_on = time_ran_on && m.header().sample_time_s() > last_t;
+        last_t = m.header().sample_time_s();
+        run = pred(m) ? run + 1 : 0;
+        if (run >= n) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  };
+
+  auto r = run_command(console(33, "freeze"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("flight frozen"), std::string::npos) << r.output;
+  EXPECT_NE(run_command(console(33, "status")).output.find("FLIGHT FROZEN"), std::string::npos);
+  // Two seconds at rest, in a row (the fade is one).
+  ASSERT_TRUE(until_run_of(1000, at_rest, std::chrono::seconds(15))) << "the cues did not rest";
+
+  r = run_command(console(33, "resume"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("flight resumed"), std::string::npos) << r.output;
+  EXPECT_EQ(run_command(console(33, "status")).output.find("FLIGHT FROZEN"), std::string::npos);
+  // The track's pulses come back.
+  ASSERT_TRUE(until_run_of(
+      1, [](const msg::AircraftMotion& m) { return std::abs(m.specific_force()[0]) > 1.0; },
+      std::chrono::seconds(15)))
+      << "the track did not resume";
+  EXPECT_TRUE(time_ran_on) << "sample time must run on while frozen";
+  EXPECT_GT(engaged_states, 100);
+  EXPECT_EQ(other_states, 0) << "the platform left ENGAGED";
 }
 
 TEST(Supervisor, APilotProfileChosenAtTheSessionStartIsInEffect) {

@@ -4,7 +4,8 @@ motioncue_test(test_washout
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
   LIBS motioncue_washout motioncue_config)
 motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp LIBS motioncue_config)
-motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flight_scenarios.cpp LIBS motioncue_offline motioncue_config)
+motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flight_scenarios.cpp
+               offline/test_freeze.cpp LIBS motioncue_offline motioncue_config)
 motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
           platform/test_geometry_yaml.cpp

@@ -65,7 +65,7 @@ struct Recorder::Impl {
                           "command_seq", "command_latency_ns"})
       sc.push_back(c);
     state_csv.header(cols(sc));
-    phase_csv.header(cols({"on_ground", "touchdown", "turbulence"}));
+    phase_csv.header(cols({"on_ground", "touchdown", "turbulence", "frozen"}));
     status_csv.header(cols({"target_revision", "rate_limiting", "limited_count"}));
   }
   bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion;
@@ -167,6 +167,7 @@ std::size_t Recorder::poll() {
     r.phase_csv.value(static_cast<unsigned>(f.on_ground()));
     r.phase_csv.value(static_cast<unsigned>(f.touchdown()));
     r.phase_csv.value(f.turbulence_level());
+    r.phase_csv.value(static_cast<unsigned>(f.frozen()));
     r.phase_csv.end_row();
     ++counts_.phase;
   }

@@ -34,6 +34,7 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 namespace topic {
 inline constexpr const char* kAircraftMotion = "motioncue/aircraft_motion";
 inline constexpr const char* kFlightPhase = "motioncue/flight_phase";
+inline constexpr const char* kFlightCommand = "motioncue/flight_command";
 inline constexpr const char* kPlatformPose = "motioncue/platform_pose";
 inline constexpr const char* kActuatorCommand = "motioncue/actuator_command";
 inline constexpr const char* kPlatformState = "motioncue/platform_state";
