@@ -4,14 +4,14 @@
 // (motion mode, active set, pilot, schedule phase, rate limiting) and a bell every second while
 // any parameter is being rate limited; below it the menu: display or change any parameter, load
 // a complete set from file, store the complete set to file, engage, park, reset a fault, freeze
-// and resume the flight.
+// and resume the flight, fly another scenario.
 // Emergency shutdown as in the paper: Enter with no answer returns to the main menu; Enter with
 // no answer at the main menu stops the motion (EMERGENCY_STOP straight to the platform, not via
 // the supervisor) while the rest of the simulation goes on.
 //
 // For scripts: status, list, get NAME, set NAME VALUE, load FILE, store FILE, engage, park,
-// estop, reset, freeze, resume. Exit 0 done, 1 refused or failed (with the reason), 2 bad usage, 3
-// no answer.
+// estop, reset, freeze, resume, scenario NAME|FILE. Exit 0 done, 1 refused or failed (with the
+// reason), 2 bad usage, 3 no answer.
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -105,13 +105,16 @@ class Station {
                  : std::nullopt;
     });
   }
-  // A flight command (freeze, resume) to the flight model: 0 done, 3 no answer.
-  int flight(msg::FlightCommandKind kind, std::string* reason) {
+  // A flight command to the flight model (freeze, resume, scenario: a file on its computer or
+  // a name in its configs/scenarios/): 0 done, 1 refused, 3 no answer.
+  int flight(msg::FlightCommandKind kind, const std::string& scenario, std::string* reason) {
     msg::FlightCommand c;
     c.kind(kind);
+    c.scenario(scenario);
     return send_acked(flight_, c, "flight model", reason, [](const View& v, unsigned long long id) {
       return v.have_phase && v.phase.last_command_id() == id
-                 ? std::optional<std::pair<bool, std::string>>({true, std::string()})
+                 ? std::optional<std::pair<bool, std::string>>(
+                       {v.phase.last_command_accepted(), v.phase.last_command_reason()})
                  : std::nullopt;
     });
   }
@@ -191,7 +194,7 @@ std::string status_line(const View& v) {
   if (v.have_platform && v.platform.fault()[0] != '\0')
     mode += " (" + service::text_of(v.platform.fault()) + ")";
   std::string s = "MOTION " + mode;
-  if (v.have_phase && v.phase.frozen()) s += " | FLIGHT FROZEN";
+  if (v.have_phase) s += " | flight " + v.phase.scenario() + (v.phase.frozen() ? " FROZEN" : "");
   s += " | set " + (v.have_supervisor ? v.supervisor.active_set() : std::string("?"));
   s += " | pilot " + (v.have_supervisor ? v.supervisor.pilot() : std::string("?"));
   s += " | phase " + (v.have_supervisor ? v.supervisor.schedule_phase() : std::string("?"));
@@ -278,10 +281,11 @@ int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostr
   return rc;
 }
 
-int do_flight(Station& st, msg::FlightCommandKind k, const char* what, std::ostream& out) {
+int do_flight(Station& st, msg::FlightCommandKind k, const std::string& what, std::ostream& out,
+              const std::string& scenario = "") {
   std::string reason;
-  const int rc = st.flight(k, &reason);
-  out << (rc == 0 ? std::string(what) : "no answer: " + reason) << "\n";
+  const int rc = st.flight(k, scenario, &reason);
+  out << (rc == 0 ? what : (rc == 1 ? "refused: " : "no answer: ") + reason) << "\n";
   return rc;
 }
 
@@ -345,6 +349,10 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
     return need(0), do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", std::cout);
   if (cmd == "resume")
     return need(0), do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", std::cout);
+  if (cmd == "scenario")
+    return need(1), do_flight(st, msg::FlightCommandKind::SCENARIO,
+                              "scenario " + w[1] + " loaded: the cues fade to rest, then it starts",
+                              std::cout, w[1]);
   throw cli::UsageError("unknown subcommand '" + cmd + "' (see --help)");
 }
 
@@ -425,7 +433,7 @@ int interactive(Station& st) {
       "  2  load a complete set from file\n"
       "  3  store the complete set to file\n"
       "  4  engage motion      5  park motion      6  reset a fault\n"
-      "  7  freeze the flight  8  resume the flight\n"
+      "  7  freeze the flight  8  resume the flight  9  fly another scenario\n"
       "  q  quit the console (motion goes on)\n"
       "  Enter alone stops the motion.\n";
   while (true) {
@@ -481,6 +489,11 @@ int interactive(Station& st) {
       do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", out);
     } else if (*choice == "8") {
       do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", out);
+    } else if (*choice == "9") {
+      const auto name = ask(scr, "scenario name or file on the flight computer (Enter: back): ");
+      if (!name || name->empty()) continue;
+      do_flight(st, msg::FlightCommandKind::SCENARIO,
+                "scenario " + *name + " loaded: the cues fade to rest, then it starts", out, *name);
     } else {
       out << "no such choice '" << *choice << "'\n";
     }
@@ -511,6 +524,8 @@ int main(int argc, char** argv) {
             "  store FILE.yaml      write the complete target set to a file\n"
             "  engage | park | estop | reset    motion commands, straight to the platform\n"
             "  freeze | resume      freeze the flight (the cues fade to rest) or resume it\n"
+            "  scenario NAME|FILE   fly another scenario (a name in the flight computer's\n"
+            "                       configs/scenarios/, or a file there), after a fade to rest\n"
             "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 no answer");
       },
       run);

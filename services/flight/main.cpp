@@ -7,6 +7,8 @@
 // a flag changes or a command was carried out (its ack). Optionally it first waits for its
 // subscribers, so that no sample is lost.
 #include <cstdio>
+#include <future>
+#include <optional>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "motioncue/config/scenario_yaml.hpp"
@@ -19,6 +21,13 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-flight";
+
+// A scenario file, or the name of one in configs/scenarios/.
+std::string scenario_path(const std::string& s) {
+  if (s.find('/') != std::string::npos || (s.size() > 5 && s.substr(s.size() - 5) == ".yaml"))
+    return s;
+  return service::config_dir() + "/scenarios/" + s + ".yaml";
+}
 
 void dump_track(const std::string& path, const offline::Track& t) {
   offline::CsvWriter w(path);
@@ -40,7 +49,7 @@ int run(cli::Args& args) {
   if (!(rate >= 10 && rate <= 5000)) throw cli::UsageError("--rate must be in [10, 5000] Hz");
   const double fade = args.get_double("--freeze-fade");
   if (!(fade > 0 && fade <= 30)) throw cli::UsageError("--freeze-fade must be in (0, 30] s");
-  const config::FlightScenario sc = config::load_flight_scenario(args.get("--scenario"), rate);
+  config::FlightScenario sc = config::load_flight_scenario(args.get("--scenario"), rate);
   const auto& samples = sc.flight.track.samples;
   if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
   const long wait_for = args.get_int("--wait-subscribers", 0, 64);
@@ -73,6 +82,43 @@ int run(cli::Args& args) {
   offline::FlightFreeze freeze(fade);
   unsigned long long held_ticks = 0;  // periods the track held its sample (frozen)
   msg::FlightCommand fc;
+  // A scenario change: loaded off the loop thread (making a track takes a while), then flown
+  // once the cues have faded to rest, from its start, time running on.
+  std::future<config::FlightScenario> loading;
+  unsigned long long loading_id = 0;
+  std::optional<config::FlightScenario> next;
+  bool resume_after_switch = false;
+  double t_last = 0;  // the last sample time published
+  auto answer = [&](unsigned long long id, bool ok, const std::string& why) {
+    phase.last_command_id(id);
+    phase.last_command_accepted(ok);
+    phase.last_command_reason(why);
+  };
+  auto carry_out = [&](const msg::FlightCommand& c) {
+    std::string what;
+    switch (c.kind()) {
+      case msg::FlightCommandKind::FREEZE:
+        freeze.freeze();
+        what = "frozen";
+        break;
+      case msg::FlightCommandKind::RESUME:
+        if (next || loading.valid()) return answer(c.id(), false, "a scenario change is under way");
+        freeze.resume();
+        what = "resumed";
+        break;
+      case msg::FlightCommandKind::SCENARIO:
+        if (next || loading.valid()) return answer(c.id(), false, "a scenario change is under way");
+        loading = std::async(std::launch::async, [path = scenario_path(c.scenario()), rate] {
+          return config::load_flight_scenario(path, rate);
+        });
+        loading_id = c.id();
+        what = "loading scenario " + c.scenario();
+        break;
+    }
+    std::printf("%s: %s (from %s)\n", kName, what.c_str(), c.source().c_str());
+    std::fflush(stdout);
+    if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
+  };
   std::int64_t deadline = bus::monotonic_ns();
   std::size_t k = 0;
   bool first = true;
@@ -84,24 +130,37 @@ int run(cli::Args& args) {
     }
     bus::sleep_until_ns(deadline);
     bool acked = false;
-    while (commands_in.take(fc)) {
-      if (fc.kind() == msg::FlightCommandKind::FREEZE)
-        freeze.freeze();
-      else
-        freeze.resume();
-      phase.last_command_id(fc.id());
+    while (commands_in.take(fc)) carry_out(fc), acked = true;
+    if (loading.valid() && loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      try {
+        next = loading.get();
+        resume_after_switch = !freeze.frozen();
+        freeze.freeze();  // fade to rest first
+        answer(loading_id, true, "");
+      } catch (const std::exception& e) {
+        answer(loading_id, false, e.what());
+      }
       acked = true;
-      std::printf("%s: %s from %s\n", kName,
-                  fc.kind() == msg::FlightCommandKind::FREEZE ? "frozen" : "resumed",
-                  fc.source().c_str());
+    }
+    if (next && freeze.weight() == 1) {  // at rest: fly the new scenario from its start
+      sc = std::move(*next);
+      next.reset();
+      k = 0;
+      t_offset = t_last + 1.0 / rate - samples[0].t;
+      held_ticks = 0;
+      phase.scenario(sc.name);
+      if (resume_after_switch) freeze.resume();
+      std::printf("%s: %s, %zu samples\n", kName, sc.name.c_str(), samples.size());
       std::fflush(stdout);
+      acked = true;
     }
     const offline::AircraftSample s = freeze.step(samples[k], 1.0 / rate);
     const offline::InfoSample& info = sc.flight.info[k];
     const std::int64_t now = bus::monotonic_ns();
     if (now > deadline + period_ns / 2) ++late;
     m.header().seq(m.header().seq() + 1);
-    m.header().sample_time_s(s.t + t_offset + static_cast<double>(held_ticks) / rate);
+    t_last = s.t + t_offset + static_cast<double>(held_ticks) / rate;
+    m.header().sample_time_s(t_last);
     m.header().origin_stamp_ns(now);
     m.header().stamp_ns(now);
     for (std::size_t i = 0; i < 3; ++i) {

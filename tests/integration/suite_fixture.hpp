@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 
 #include "motioncue/service/child_process.hpp"
@@ -55,25 +56,46 @@ class Suite {
 
   // A short aircraft track (CSV) and a scenario file replaying it: every axis busy, 4 s.
   std::string short_scenario(double seconds = 4.0) {
-    const std::string csv = dir_ + "/track.csv", yaml = dir_ + "/scenario.yaml";
+    return track_scenario("test-track", seconds, true, [](double t, std::ostream& f) {
+      const double pulse = t >= 0.5 && t < 1.5 ? 1.5 : (t >= 1.5 && t < 2.5 ? -1.5 : 0.0);
+      f << pulse << "," << 0.8 * std::sin(2.1 * t) << "," << -9.80665 + 0.6 * std::sin(3.3 * t)
+        << "," << 0.1 * std::sin(1.7 * t) << "," << 0.05 * std::sin(2.3 * t) << ","
+        << 0.04 * std::sin(0.9 * t) << "," << (t > 3 ? 1 : 0) << "," << (t > 3 && t < 3.5 ? 1 : 0)
+        << ",0";
+    });
+  }
+
+  // A smooth track whose every channel is periodic over `seconds`, so that --repeat joins it
+  // without a step (a test that looks for steps sees only the system's own).
+  std::string periodic_scenario(double seconds = 4.0) {
+    const double w = 2 * M_PI / seconds;
+    return track_scenario("periodic", seconds, false, [w](double t, std::ostream& f) {
+      f << 1.5 * std::sin(w * t) << "," << 0.8 * std::sin(2 * w * t) << ","
+        << -9.80665 + 0.6 * std::sin(w * t) << "," << 0.1 * std::sin(w * t) << ","
+        << 0.05 * std::sin(2 * w * t) << "," << 0.04 * std::cos(w * t) << ",0,0,0";
+    });
+  }
+
+ private:
+  // NAME.csv at 500 Hz over [0, seconds] (or [0, seconds) without the end sample), each row's
+  // values after t from `row`, and NAME.yaml replaying it.
+  std::string track_scenario(const std::string& name, double seconds, bool with_end,
+                             const std::function<void(double, std::ostream&)>& row) {
+    const std::string csv = dir_ + "/" + name + ".csv", yaml = dir_ + "/" + name + ".yaml";
     std::ofstream f(csv);
     f << "t,fx,fy,fz,p,q,r,on_ground,touchdown,turbulence\n";
     f.precision(17);
     const int n = static_cast<int>(seconds * 500);
-    for (int k = 0; k <= n; ++k) {
+    for (int k = 0; k < n + (with_end ? 1 : 0); ++k) {
       const double t = k / 500.0;
-      const double pulse = t >= 0.5 && t < 1.5 ? 1.5 : (t >= 1.5 && t < 2.5 ? -1.5 : 0.0);
-      f << t << "," << pulse << "," << 0.8 * std::sin(2.1 * t) << ","
-        << -9.80665 + 0.6 * std::sin(3.3 * t) << "," << 0.1 * std::sin(1.7 * t) << ","
-        << 0.05 * std::sin(2.3 * t) << "," << 0.04 * std::sin(0.9 * t) << "," << (t > 3 ? 1 : 0)
-        << "," << (t > 3 && t < 3.5 ? 1 : 0) << ",0\n";
+      f << t << ",";
+      row(t, f);
+      f << "\n";
     }
-    std::ofstream y(yaml);
-    y << "name: test-track\ntype: csv\nfile: track.csv\n";
+    std::ofstream(yaml) << "name: " << name << "\ntype: csv\nfile: " << name << ".csv\n";
     return yaml;
   }
 
- private:
   int domain_;
   std::string dir_;
   int started_ = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <mutex>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -21,6 +22,13 @@ const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
 
 std::string console(int domain, const std::string& words) {
   return bin("motioncue-console") + " --domain " + std::to_string(domain) + " " + words;
+}
+
+// Runs a console subcommand; expects its exit code, and `text` in its output.
+void expect_console(int domain, const std::string& words, int exit_code, const std::string& text) {
+  const CommandResult r = run_command(console(domain, words));
+  EXPECT_EQ(r.exit_code, exit_code) << words << ": " << r.output;
+  EXPECT_NE(r.output.find(text), std::string::npos) << words << ": " << r.output;
 }
 
 // Polls `console status` until its line shows `text`, for up to `timeout`.
@@ -74,12 +82,14 @@ class Tmux {
   std::string sock_;
 };
 
-void start_running_suite(Suite& s, const std::vector<std::string>& supervisor_args) {
+void start_running_suite(Suite& s, const std::vector<std::string>& supervisor_args,
+                         bool periodic = false) {
   s.start_ready("supervisor", supervisor_args);
   s.start_ready("platform", {"--engage"});
   s.start_ready("actuators", {});
   s.start_ready("washout", {"--params", washout_config("AW4G")});
-  s.start("flight", {"--scenario", s.short_scenario(), "--wait-subscribers", "1", "--repeat"});
+  s.start("flight", {"--scenario", periodic ? s.periodic_scenario() : s.short_scenario(),
+                     "--wait-subscribers", "1", "--repeat"});
 }
 
 TEST(Console, DrivenInATerminalChangesStoresLoadsAndStopsTheMotion) {
@@ -206,70 +216,163 @@ TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
       << st.output;
 }
 
+// What the flight publishes and what the platform does, every sample as it arrives (on the
+// readers' threads: nothing is lost while the test waits for a console command).
+class CueWatch {
+ public:
+  explicit CueWatch(int domain)
+      : part_([&] {
+          bus::ParticipantOptions o;
+          o.domain = domain;
+          o.qos_file = kConfigs + "/qos/motioncue.xml";
+          o.name = "test-cues";
+          return o;
+        }()),
+        motion_(part_, bus::topic::kAircraftMotion, part_.stream_profile(),
+                [this](const msg::AircraftMotion& m) {
+                  std::lock_guard<std::mutex> lk(m_);
+                  samples_.push_back(m);
+                }),
+        state_(part_, bus::topic::kPlatformState, part_.stream_profile(),
+               [this](const msg::PlatformState& ps) {
+                 std::lock_guard<std::mutex> lk(m_);
+                 (ps.mode() == 2 ? engaged_states_ : other_states_)++;
+               }) {}
+
+  static bool at_rest(const msg::AircraftMotion& m) {  // level, unaccelerated, not rotating
+    return m.specific_force()[0] == 0 && m.specific_force()[1] == 0 &&
+           m.specific_force()[2] == -kGravity && m.body_rate()[0] == 0 && m.body_rate()[1] == 0 &&
+           m.body_rate()[2] == 0;
+  }
+  // Waits up to `timeout` until `n` samples in a row, after those already looked at, satisfy
+  // `pred`.
+  bool until_run_of(int n, const std::function<bool(const msg::AircraftMotion&)>& pred,
+                    std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    int run = 0;
+    while (std::chrono::steady_clock::now() < end) {
+      {
+        std::lock_guard<std::mutex> lk(m_);
+        for (; cursor_ < samples_.size(); ++cursor_) {
+          run = pred(samples_[cursor_]) ? run + 1 : 0;
+          if (run >= n) return ++cursor_, true;
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
+  // Forgets what came so far (before the suite was engaged, say).
+  void restart() {
+    std::lock_guard<std::mutex> lk(m_);
+    samples_.clear();
+    cursor_ = 0;
+    engaged_states_ = other_states_ = 0;
+  }
+
+  struct Summary {
+    bool time_ran_on = true, rest_seen = false;
+    // The largest change between consecutive samples of the lateral specific force (m/s^2)
+    // and of the body rates (rad/s): the periodic track's own are under 0.0051 and 0.0004.
+    double max_step_fy = 0, max_step_rate = 0;
+    int engaged_states = 0, other_states = 0;
+  };
+  Summary summary() {
+    std::lock_guard<std::mutex> lk(m_);
+    Summary r;
+    r.engaged_states = engaged_states_;
+    r.other_states = other_states_;
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      const msg::AircraftMotion& m = samples_[i];
+      r.rest_seen = r.rest_seen || at_rest(m);
+      if (i == 0) continue;
+      const msg::AircraftMotion& p = samples_[i - 1];
+      r.time_ran_on = r.time_ran_on && m.header().sample_time_s() > p.header().sample_time_s();
+      if (m.header().seq() != p.header().seq() + 1) continue;  // consecutive only
+      r.max_step_fy =
+          std::max(r.max_step_fy, std::abs(m.specific_force()[1] - p.specific_force()[1]));
+      for (std::size_t a = 0; a < 3; ++a)
+        r.max_step_rate = std::max(r.max_step_rate, std::abs(m.body_rate()[a] - p.body_rate()[a]));
+    }
+    return r;
+  }
+
+ private:
+  bus::Participant part_;
+  std::mutex m_;
+  std::vector<msg::AircraftMotion> samples_;
+  std::size_t cursor_ = 0;
+  int engaged_states_ = 0, other_states_ = 0;
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_;
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+};
+
+// The suite running the periodic track, engaged; the watch from then on.
+void start_watched(Suite& s, CueWatch& cues) {
+  start_running_suite(s, {"--params", washout_config("AW4G")}, /*periodic=*/true);
+  ASSERT_TRUE(status_shows(s.domain(), "MOTION ENGAGED")) << "the suite did not engage";
+  cues.restart();
+}
+
 // Freeze from the console: the flight holds, its cues fade to rest and level within the fade
 // (1 s), sample time running on, the platform engaged and following; resume brings the track
 // back.
 TEST(Console, FreezeFadesTheCuesToRestAndResumeBringsThemBack) {
   Suite s(33, "freeze");
-  start_running_suite(s, {"--params", washout_config("AW4G")});
-  bus::ParticipantOptions o;
-  o.domain = 33;
-  o.qos_file = kConfigs + "/qos/motioncue.xml";
-  o.name = "test-freeze";
-  bus::Participant part(o);
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion(
-      part, bus::topic::kAircraftMotion, part.stream_profile());
-  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
-      part, bus::topic::kPlatformState, part.stream_profile());
-  ASSERT_TRUE(status_shows(33, "MOTION ENGAGED")) << "the suite did not engage";
+  CueWatch cues(33);
+  ASSERT_NO_FATAL_FAILURE(start_watched(s, cues));
 
-  auto at_rest = [](const msg::AircraftMotion& m) {
-    return m.specific_force()[0] == 0 && m.specific_force()[1] == 0 &&
-           m.specific_force()[2] == -kGravity && m.body_rate()[0] == 0 && m.body_rate()[1] == 0 &&
-           m.body_rate()[2] == 0;
-  };
-  int engaged_states = 0, other_states = 0;
-  double last_t = -1;
-  bool time_ran_on = true;
-  // Reads for up to `timeout` until `n` samples in a row satisfy `pred`.
-  auto until_run_of = [&](int n, const std::function<bool(const msg::AircraftMotion&)>& pred,
-                          std::chrono::seconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    int run = 0;
-    msg::AircraftMotion m;
-    msg::PlatformState ps;
-    while (std::chrono::steady_clock::now() < end) {
-      while (state.take(ps)) (ps.mode() == 2 ? engaged_states : other_states)++;
-      while (motion.take(m)) {
-        time_ran_on = time_ran_on && m.header().sample_time_s() > last_t;
-        last_t = m.header().sample_time_s();
-        run = pred(m) ? run + 1 : 0;
-        if (run >= n) return true;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    return false;
-  };
-
-  auto r = run_command(console(33, "freeze"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("flight frozen"), std::string::npos) << r.output;
-  EXPECT_NE(run_command(console(33, "status")).output.find("FLIGHT FROZEN"), std::string::npos);
+  expect_console(33, "freeze", 0, "flight frozen");
+  EXPECT_TRUE(status_shows(33, "flight periodic FROZEN", std::chrono::seconds(5)));
   // Two seconds at rest, in a row (the fade is one).
-  ASSERT_TRUE(until_run_of(1000, at_rest, std::chrono::seconds(15))) << "the cues did not rest";
+  ASSERT_TRUE(cues.until_run_of(1000, CueWatch::at_rest, std::chrono::seconds(15)))
+      << "the cues did not rest";
 
-  r = run_command(console(33, "resume"));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("flight resumed"), std::string::npos) << r.output;
-  EXPECT_EQ(run_command(console(33, "status")).output.find("FLIGHT FROZEN"), std::string::npos);
+  expect_console(33, "resume", 0, "flight resumed");
+  EXPECT_EQ(run_command(console(33, "status")).output.find("FROZEN"), std::string::npos);
   // The track's pulses come back.
-  ASSERT_TRUE(until_run_of(
+  ASSERT_TRUE(cues.until_run_of(
       1, [](const msg::AircraftMotion& m) { return std::abs(m.specific_force()[0]) > 1.0; },
       std::chrono::seconds(15)))
       << "the track did not resume";
-  EXPECT_TRUE(time_ran_on) << "sample time must run on while frozen";
-  EXPECT_GT(engaged_states, 100);
-  EXPECT_EQ(other_states, 0) << "the platform left ENGAGED";
+  const CueWatch::Summary sum = cues.summary();
+  EXPECT_TRUE(sum.time_ran_on) << "sample time must run on while frozen";
+  EXPECT_LT(sum.max_step_fy, 0.02) << "a step on freezing or resuming";
+  EXPECT_LT(sum.max_step_rate, 0.003) << "a step on freezing or resuming";
+  EXPECT_GT(sum.engaged_states, 100);
+  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED";
+}
+
+// Another scenario from the console: a bad file is refused with its reason and changes nothing;
+// a good one is flown after the cues faded to rest, time running on, the platform engaged.
+TEST(Console, AnotherScenarioIsFlownAfterAFadeToRest) {
+  Suite s(34, "scenario");
+  CueWatch cues(34);
+  ASSERT_NO_FATAL_FAILURE(start_watched(s, cues));
+
+  expect_console(34, "scenario /nonexistent.yaml", 1,
+                 "refused: /nonexistent.yaml: cannot open file");
+  EXPECT_TRUE(status_shows(34, "flight periodic", std::chrono::seconds(5)));
+
+  expect_console(34, "scenario yaw-ramp", 0, "scenario yaw-ramp loaded");
+  // The paper's yaw ramp: no specific force but gravity, a yaw rate and nothing else.
+  ASSERT_TRUE(cues.until_run_of(
+      50,
+      [](const msg::AircraftMotion& m) {
+        return m.body_rate()[2] != 0 && m.body_rate()[0] == 0 && m.specific_force()[0] == 0;
+      },
+      std::chrono::seconds(20)))
+      << "the new scenario was not flown";
+  EXPECT_TRUE(status_shows(34, "flight yaw-ramp", std::chrono::seconds(5)));
+  const CueWatch::Summary sum = cues.summary();
+  EXPECT_TRUE(sum.rest_seen) << "the switch happens at rest";
+  // Faded out and in: a switch without the fade would step fy by up to 0.8 m/s^2 and p by up
+  // to 0.1 rad/s.
+  EXPECT_LT(sum.max_step_fy, 0.02);
+  EXPECT_LT(sum.max_step_rate, 0.003);
+  EXPECT_TRUE(sum.time_ran_on) << "sample time must run on across the switch";
+  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED";
 }
 
 TEST(Supervisor, APilotProfileChosenAtTheSessionStartIsInEffect) {
