@@ -78,17 +78,18 @@
     </participant>
 
     <!-- Streams at loop rate, reliable (--streams reliable): every sample arrives, for
-         recordings that must be complete (analysis, the offline-equivalence test). A history,
-         so a take() a little late loses nothing.
+         recordings that must be complete (analysis, the offline-equivalence test). A history of
+         500 samples (1 s at 500 Hz) on both sides, so that a reader held off the processor for
+         a while (a recorder on a busy computer) still loses nothing: 64 were seen to lose a
+         sample under two parallel test suites.
          No DDS deadline on any stream: Fast DDS 2.9 re-arms an event-thread timer on every write
          and every receipt under it, a thread wakeup per sample. Each reader keeps the streams'
          deadline itself (bus::StreamWatch, 20 ms: four 500 Hz periods), and the platform's own
          command watchdog settles the base when commands stop. -->
     <data_writer profile_name="stream">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos></topic>
       <!-- A datagram lost on the wire is repaired within a heartbeat (20 ms), long before the
-           64-sample history (128 ms at 500 Hz) overwrites it. The default heartbeat of 3 s
-           loses it for good. -->
+           history overwrites it. The default heartbeat of 3 s loses it for good. -->
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
@@ -99,7 +100,7 @@
       </qos>
     </data_writer>
     <data_reader profile_name="stream">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos></topic>
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
       </times>
