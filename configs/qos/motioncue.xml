@@ -143,6 +143,33 @@
       </qos>
     </data_reader>
 
+    <!-- The streams' writers without data sharing, for a writer that must never wait on a
+         reader: the platform's servo loop writes its state through these. A data-sharing
+         write takes an interprocess lock of each local reader, and waits up to a second (then
+         throws) when a reader was killed holding it; over the network stack a dead reader
+         costs nothing. (The SHM transport takes such locks too: the default UDP loopback
+         is the safe one.) -->
+    <data_writer profile_name="stream_unshared">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos></topic>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+    <data_writer profile_name="stream_unshared_be">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_writer>
+
     <!-- State a late joiner needs: both sides must ask for reliable and transient local. -->
     <data_writer profile_name="state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -49,6 +49,12 @@ ProcUse proc_use(pid_t pid) {
   return u;
 }
 
+// The latency of each command the platform took since its previous state, by command seq.
+void note_latencies(const msg::PlatformState& st, std::map<unsigned long long, double>& us) {
+  for (std::size_t i = 0; i < st.taken_count() && i < st.taken_seq().size(); ++i)
+    us[st.taken_seq()[i]] = static_cast<double>(st.taken_latency_ns()[i]) / 1e3;
+}
+
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
@@ -121,15 +127,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
       m.body_rate()[i] = s.w[static_cast<Eigen::Index>(i)];
     }
     out.write(m);
-    while (state.take(st))
-      if (st.commands_received() > 0)
-        latency_us[st.command_seq()] = static_cast<double>(st.command_latency_ns()) / 1e3;
+    while (state.take(st)) note_latencies(st, latency_us);
     deadline += period;
   }
   const double wall = static_cast<double>(bus::monotonic_ns() - t_start) / 1e9;
   bus::sleep_until_ns(bus::monotonic_ns() + 50'000'000);
-  while (state.take(st))
-    latency_us[st.command_seq()] = static_cast<double>(st.command_latency_ns()) / 1e3;
+  while (state.take(st)) note_latencies(st, latency_us);
 
   std::vector<double> v;
   for (const auto& [seq, us] : latency_us) v.push_back(us);

@@ -1,24 +1,27 @@
 // motioncue-platform: motion-base I/O with the simulated base (the default driver).
 //
-// Its own servo loop at --rate (default 1 kHz) on absolute deadlines; it never blocks on DDS
-// (takes are non-blocking, writes are reliable KEEP_LAST and never wait). Each tick:
+// Its own servo loop at --rate (default 1 kHz) on absolute deadlines. It never waits on DDS:
+// the readers' threads hand it commands and its side of each hand-off only try_locks
+// (service::Handoff); it writes its state best effort without data sharing. Each tick:
 //  1. motion commands (engage, park, emergency stop, reset fault): applied directly, acked in
 //     the state with a reason when refused;
 //  2. the newest actuator command, if any: to the base (restarts its watchdog), with its
 //     latency from the aircraft sample's origin stamp to its arrival here;
 //  3. one base step: modes, watchdog (commands late, stopped or non-finite settle the base),
 //     driver write and read;
-//  4. the platform state: after every command taken, every motion command and every change of
-//     mode, and otherwise at --idle-state-rate. One state per command keeps each command's
-//     latency visible; not publishing the ticks between saves most of the loop's cost (a DDS
-//     write is the dearest thing it does).
+//  4. the platform state: at --state-rate (250 Hz), and at once after a motion command or a
+//     change of mode, with the commands taken since the previous state (each one's latency
+//     stays visible). A DDS write is the dearest thing the loop does: a state a tick cost 2 to
+//     3% of a core more than this, one per command 1.5% more.
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/service/convert.hpp"
+#include "motioncue/service/handoff.hpp"
 #include "motioncue/service/service.hpp"
 
 using namespace motioncue;
@@ -30,30 +33,48 @@ constexpr const char* kName = "motioncue-platform";
 int run(cli::Args& args) {
   const double rate = args.get_double("--rate");
   if (!(rate >= 100 && rate <= 10000)) throw cli::UsageError("--rate must be in [100, 10000] Hz");
-  const double idle_rate = args.get_double("--idle-state-rate");
-  if (!(idle_rate >= 10 && idle_rate <= rate))
-    throw cli::UsageError("--idle-state-rate must be in [10, --rate] Hz");
-  const auto idle_ticks = static_cast<unsigned long long>(std::lround(rate / idle_rate));
+  const double state_rate = args.get_double("--state-rate");
+  if (!(state_rate >= rate / 8 && state_rate <= rate))  // at most 8 commands taken per state
+    throw cli::UsageError("--state-rate must be in [--rate / 8, --rate] Hz");
+  const auto state_ticks = static_cast<unsigned long long>(std::lround(rate / state_rate));
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
   platform::SimulatedDriver driver(geometry, platform::park_lengths(geometry));
   platform::MotionBase base(geometry, driver);
 
-  // Participants first, then the loop thread's priority: DDS threads inherit the creator's.
+  // The servo loop never waits on DDS. The readers' threads hand it the newest actuator command
+  // (with its arrival time) and every motion command; its side only try_locks. It writes its
+  // state itself, through a writer without data sharing: best effort over the network stack,
+  // which never waits on a reader, where a data-sharing write can wait a second on the lock of
+  // a reader killed holding it (a console, a recorder). A publisher thread would also isolate
+  // the loop, but its wakeup per state cost 1.2 to 1.6% of a core here.
+  struct Arrived {
+    msg::ActuatorCommand cmd;
+    std::int64_t arrival_ns = 0;
+  };
+  service::Handoff<Arrived> cmd_box(1);
+  service::Handoff<msg::MotionCommand> motion_box(16);
+
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
-      part, bus::topic::kActuatorCommand, part.stream_profile(true), /*listen=*/true);
-  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
-      part, bus::topic::kMotionCommand, "command", /*listen=*/true);
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
-      part, bus::topic::kPlatformState, part.stream_profile());
+      part, bus::topic::kPlatformState, part.unshared_stream_profile());
+  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
+      part, bus::topic::kActuatorCommand, part.stream_profile(true),
+      [&](const msg::ActuatorCommand& c) {
+        cmd_box.put({c, bus::monotonic_ns()});
+      });
+  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
+      part, bus::topic::kMotionCommand, "command",
+      [&](const msg::MotionCommand& c) { motion_box.put(c); });
+  // After the DDS threads exist: they inherit the creator's class, only this loop is raised.
   if (args.has("--realtime")) service::raise_loop_priority(kName);
   if (args.has("--engage")) base.engage();
   service::announce_ready(kName);
 
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const double dt = 1.0 / rate;
-  msg::ActuatorCommand cmd;
-  msg::MotionCommand mc;
+  Arrived in;
+  std::vector<msg::MotionCommand> mcs;
+  mcs.reserve(16);
   msg::PlatformState st;
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
   platform::Mode last_mode = base.status().mode;
@@ -66,11 +87,10 @@ int run(cli::Args& args) {
       ++overruns;
       deadline = now;
     }
-
     ++tick;
-    bool acked = false;
-    while (motion_in.take(mc)) {  // 1
-      acked = true;
+
+    const bool acked = motion_box.try_take_all(mcs);  // 1
+    for (const msg::MotionCommand& mc : mcs) {
       std::string why;
       bool ok = true;
       switch (mc.kind()) {
@@ -95,33 +115,42 @@ int run(cli::Args& args) {
                   ok ? "done" : "refused: ", why.c_str());
       std::fflush(stdout);
     }
-    bool fresh = false;  // 2
-    while (cmd_in.take(cmd)) fresh = true;
+    const bool fresh = cmd_box.try_take_newest(in);  // 2
     if (fresh) {
-      base.command(service::lengths_of(cmd));
+      base.command(service::lengths_of(in.cmd));
       ++received;
-      st.command_seq(cmd.header().seq());
-      st.command_sample_time_s(cmd.header().sample_time_s());
-      st.command_latency_ns(cmd_in.last_arrival_ns() - cmd.header().origin_stamp_ns());
+      st.command_seq(in.cmd.header().seq());
+      st.command_sample_time_s(in.cmd.header().sample_time_s());
+      st.command_latency_ns(in.arrival_ns - in.cmd.header().origin_stamp_ns());
+      if (st.taken_count() < st.taken_seq().size()) {
+        st.taken_seq()[st.taken_count()] = st.command_seq();
+        st.taken_latency_ns()[st.taken_count()] = st.command_latency_ns();
+        st.taken_count(static_cast<std::uint8_t>(st.taken_count() + 1));
+      }
     }
     const platform::BaseStatus& bs = base.step(dt);  // 3
     const bool mode_changed = bs.mode != last_mode;
     last_mode = bs.mode;
-    if (!(fresh || acked || mode_changed || tick - last_state_tick >= idle_ticks)) continue;
+    if (!(acked || mode_changed || tick - last_state_tick >= state_ticks)) continue;
     last_state_tick = tick;  // 4
     service::fill_state(st, bs, base.achieved_pose());
     st.tick(tick);
     st.commands_received(received);
     st.header().seq(++seq);
     st.header().sample_time_s(st.command_sample_time_s());
-    st.header().origin_stamp_ns(cmd.header().origin_stamp_ns());
+    st.header().origin_stamp_ns(in.cmd.header().origin_stamp_ns());
     st.header().stamp_ns(bus::monotonic_ns());
     state_out.write(st);
+    st.taken_count(0);
   }
+  cmd_in.stop();
+  motion_in.stop();
   std::printf(
       "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, final mode %s\n",
       kName, tick, received, seq, overruns, static_cast<unsigned long long>(base.status().faults),
       platform::mode_name(base.status().mode));
+  if (state_out.failures() > 0)
+    std::printf("%s: %llu state writes failed\n", kName, state_out.failures());
   return 0;
 }
 
@@ -134,9 +163,9 @@ int main(int argc, char** argv) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry, servo and profile limits",
                  service::config_dir() + "/platform/default.yaml")
             .option("--rate", "HZ", "servo loop rate", "1000")
-            .option("--idle-state-rate", "HZ",
-                    "platform state rate while no commands arrive (otherwise one per command)",
-                    "100")
+            .option("--state-rate", "HZ",
+                    "platform state rate (also at once on a motion command or a mode change)",
+                    "250")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
             .flag("--realtime", "run the servo loop SCHED_FIFO (root)");
       },

@@ -118,13 +118,14 @@ TEST(Suite, AScenarioReachesThePlatformThroughEveryStage) {
   }
   EXPECT_EQ(last_seq, 2001);
   EXPECT_GT(received, 0.5 * 2001);
-  // A state for every command taken, and one at least every 10 servo ticks (--idle-state-rate
-  // 100 at 1 kHz) when none arrives.
+  // A state at least every 4 servo ticks (--state-rate 250 at 1 kHz), each listing the
+  // commands taken since the one before: every command taken is in one.
   ASSERT_GT(state.rows, 1u);
   for (std::size_t i = 1; i < state.rows; ++i) {
-    ASSERT_LE(state["commands_received"][i] - state["commands_received"][i - 1], 1) << i;
+    ASSERT_EQ(state["commands_received"][i] - state["commands_received"][i - 1], state["taken"][i])
+        << i;
     ASSERT_GE(state["tick"][i] - state["tick"][i - 1], 1) << i;
-    ASSERT_LE(state["tick"][i] - state["tick"][i - 1], 10) << i;
+    ASSERT_LE(state["tick"][i] - state["tick"][i - 1], 4) << i;
   }
   for (std::size_t i = 0; i < state.rows; ++i)
     for (int a = 1; a <= 6; ++a) ASSERT_TRUE(std::isfinite(state["m" + std::to_string(a)][i]));

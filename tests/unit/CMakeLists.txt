@@ -12,5 +12,5 @@ motioncue_test(test_platform
   LIBS motioncue_platform motioncue_config)
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
 motioncue_test(test_service SOURCES service/test_step_guard.cpp service/test_convert.cpp
-               service/test_stream_watch.cpp
+               service/test_stream_watch.cpp service/test_handoff.cpp
                LIBS motioncue_service)

@@ -62,7 +62,7 @@ struct Recorder::Impl {
     std::vector<std::string> sc{"tick", "mode"};
     for (int i = 1; i <= 6; ++i) sc.push_back("m" + std::to_string(i));
     for (const char* c : {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received",
-                          "command_seq", "command_latency_ns"})
+                          "command_seq", "command_latency_ns", "taken"})
       sc.push_back(c);
     state_csv.header(cols(sc));
     phase_csv.header(cols({"on_ground", "touchdown", "turbulence", "frozen"}));
@@ -153,6 +153,7 @@ std::size_t Recorder::poll() {
     r.state_csv.value(static_cast<double>(s.commands_received()));
     r.state_csv.value(static_cast<double>(s.command_seq()));
     r.state_csv.value(static_cast<double>(s.command_latency_ns()));
+    r.state_csv.value(static_cast<double>(s.taken_count()));
     r.state_csv.end_row();
     stats_.mode = s.mode();
     stats_.faults = s.faults();

@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -70,6 +71,11 @@ class Participant {
   std::string stream_profile(bool latest = false) const {
     return std::string(latest ? "stream_latest" : "stream") + (reliable_ ? "" : "_be");
   }
+  // The same streams' writer profile without data sharing: for a writer that must never wait
+  // on a reader (the platform's servo loop; see the XML).
+  std::string unshared_stream_profile() const {
+    return std::string("stream_unshared") + (reliable_ ? "" : "_be");
+  }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
 
@@ -84,7 +90,8 @@ class Participant {
 template <class T, class PubSubType>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic_name, const std::string& profile) : p_(p) {
+  Writer(Participant& p, const std::string& topic_name, const std::string& profile)
+      : p_(p), topic_(topic_name) {
     w_ = p.publisher()->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
     if (w_ == nullptr)
       throw std::runtime_error("cannot create writer on " + topic_name + " with profile " +
@@ -94,7 +101,19 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  bool write(T& sample) { return w_->write(&sample); }
+  // False when the sample was not written. Fast DDS 2.9 throws from a write when data sharing
+  // times out (a second) on the interprocess lock of a reader that was killed holding it; that
+  // must not take the writer's process down with it. Said once on stderr, counted.
+  bool write(T& sample) {
+    try {
+      return w_->write(&sample);
+    } catch (const std::exception& e) {
+      if (failures_++ == 0)
+        std::fprintf(stderr, "write on %s failed: %s (going on)\n", topic_.c_str(), e.what());
+      return false;
+    }
+  }
+  unsigned long long failures() const { return failures_; }
   // Until every matched reader acknowledged everything written (reliable), or the timeout.
   bool wait_for_acks(std::chrono::milliseconds timeout) {
     const eprosima::fastrtps::Duration_t d(
@@ -110,7 +129,9 @@ class Writer {
 
  private:
   Participant& p_;
+  std::string topic_;
   eprosima::fastdds::dds::DataWriter* w_ = nullptr;
+  unsigned long long failures_ = 0;
 };
 
 template <class T, class PubSubType>

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "motioncue/service/handoff.hpp"
+
+namespace motioncue::service {
+namespace {
+
+TEST(Handoff, KeepsTheLastValuesInOrderAndTheNewestAlone) {
+  Handoff<int> h(3);
+  std::vector<int> got;
+  EXPECT_FALSE(h.try_take_all(got));
+  for (int v = 1; v <= 5; ++v) h.put(v);  // 1 and 2 fall out
+  ASSERT_TRUE(h.try_take_all(got));
+  EXPECT_EQ(got, (std::vector<int>{3, 4, 5}));
+  EXPECT_FALSE(h.try_take_all(got));
+  EXPECT_TRUE(got.empty());
+
+  Handoff<int> latest;  // capacity 1
+  latest.put(7);
+  latest.put(8);
+  int v = 0;
+  ASSERT_TRUE(latest.try_take_newest(v));
+  EXPECT_EQ(v, 8);
+  EXPECT_FALSE(latest.try_take_newest(v));
+}
+
+// A value whose assignment (made under the hand-off's lock) can be held up: -1 waits until
+// released, as a DDS thread holding the lock for a while would.
+struct Held {
+  static std::atomic<bool> inside, release;
+  int v = 0;
+  Held() = default;
+  Held(int x) : v(x) {}  // NOLINT: implicit, for brevity
+  Held(const Held&) = default;
+  Held& operator=(const Held& o) {
+    if (o.v == -1) {
+      inside = true;
+      while (!release) std::this_thread::yield();
+    }
+    v = o.v;
+    return *this;
+  }
+};
+std::atomic<bool> Held::inside{false}, Held::release{false};
+
+TEST(Handoff, TheLoopSideNeverWaitsForTheOtherSide) {
+  Handoff<Held> h(4);
+  std::thread dds([&] { h.put(Held(-1)); });  // holds the lock until released
+  while (!Held::inside) std::this_thread::yield();
+  std::vector<Held> got;
+  Held newest;
+  EXPECT_FALSE(h.try_put(Held(5)));  // each returns at once, having done nothing
+  EXPECT_FALSE(h.try_take_all(got));
+  EXPECT_FALSE(h.try_take_newest(newest));
+  Held::release = true;
+  dds.join();
+  EXPECT_TRUE(h.try_put(Held(6)));  // the lock is free again
+  ASSERT_TRUE(h.try_take_all(got));
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].v, -1);
+  EXPECT_EQ(got[1].v, 6);
+  Held v;
+  EXPECT_FALSE(h.wait_take(v, std::chrono::milliseconds(20)));  // empty: times out
+}
+
+TEST(Handoff, AWaitingTakerIsWokenByAPut) {
+  Handoff<int> h(2);
+  int v = 0;
+  std::thread taker([&] { EXPECT_TRUE(h.wait_take(v, std::chrono::seconds(10))); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(h.try_put(42));
+  taker.join();
+  EXPECT_EQ(v, 42);
+}
+
+}  // namespace
+}  // namespace motioncue::service
