@@ -158,6 +158,8 @@ int run(cli::Args& args) {
     const offline::InfoSample& info = sc.flight.info[k];
     const std::int64_t now = bus::monotonic_ns();
     if (now > deadline + period_ns / 2) ++late;
+    // Held up (a write waited on a reader that died): go on from now rather than in a burst.
+    if (now > deadline + 5 * period_ns) deadline = now;
     m.header().seq(m.header().seq() + 1);
     t_last = s.t + t_offset + static_cast<double>(held_ticks) / rate;
     m.header().sample_time_s(t_last);
