@@ -52,28 +52,15 @@ TEST(Handoff, TheLoopSideNeverWaitsForTheOtherSide) {
   while (!Held::inside) std::this_thread::yield();
   std::vector<Held> got;
   Held newest;
-  EXPECT_FALSE(h.try_put(Held(5)));  // each returns at once, having done nothing
-  EXPECT_FALSE(h.try_take_all(got));
+  EXPECT_FALSE(h.try_take_all(got));  // each returns at once, having taken nothing
   EXPECT_FALSE(h.try_take_newest(newest));
   Held::release = true;
   dds.join();
-  EXPECT_TRUE(h.try_put(Held(6)));  // the lock is free again
-  ASSERT_TRUE(h.try_take_all(got));
+  h.put(Held(6));
+  ASSERT_TRUE(h.try_take_all(got));  // the lock is free again: everything, in order
   ASSERT_EQ(got.size(), 2u);
   EXPECT_EQ(got[0].v, -1);
   EXPECT_EQ(got[1].v, 6);
-  Held v;
-  EXPECT_FALSE(h.wait_take(v, std::chrono::milliseconds(20)));  // empty: times out
-}
-
-TEST(Handoff, AWaitingTakerIsWokenByAPut) {
-  Handoff<int> h(2);
-  int v = 0;
-  std::thread taker([&] { EXPECT_TRUE(h.wait_take(v, std::chrono::seconds(10))); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_TRUE(h.try_put(42));
-  taker.join();
-  EXPECT_EQ(v, 42);
 }
 
 }  // namespace
