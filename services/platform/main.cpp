@@ -43,10 +43,10 @@ int run(cli::Args& args) {
 
   // The servo loop never waits on DDS. The readers' threads hand it the newest actuator command
   // (with its arrival time) and every motion command; its side only try_locks. It writes its
-  // state itself, through a writer without data sharing: best effort over the network stack,
-  // which never waits on a reader, where a data-sharing write can wait a second on the lock of
-  // a reader killed holding it (a console, a recorder). A publisher thread would also isolate
-  // the loop, but its wakeup per state cost 1.2 to 1.6% of a core here.
+  // state itself, through a writer without data sharing: over the network stack, which never
+  // waits on a reader, where a data-sharing write can wait a second on the lock of a reader
+  // killed holding it (a console, a recorder). A publisher thread would also isolate the loop,
+  // but its wakeup per state cost 1.2 to 1.6% of a core here.
   struct Arrived {
     msg::ActuatorCommand cmd;
     std::int64_t arrival_ns = 0;
