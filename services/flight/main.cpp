@@ -3,9 +3,10 @@
 // The scenario's track is made once at start (plain formulas and filters, seeded). Then, each
 // period on absolute deadlines: carry out the instructor's flight commands (freeze, resume:
 // offline::FlightFreeze fades the cues to rest and back, and the track holds its sample while
-// frozen, sample time running on), publish aircraft motion sample k, and the flight phase when
-// a flag changes or a command was carried out (its ack). Optionally it first waits for its
-// subscribers, so that no sample is lost.
+// frozen, sample time running on; scenario: loaded off this thread, flown from its start once
+// the cues rest), publish aircraft motion sample k, and the flight phase when a flag changes or
+// a command was answered (its ack). Optionally it first waits for its subscribers, so that no
+// sample is lost.
 #include <cstdio>
 #include <future>
 #include <optional>
@@ -87,8 +88,8 @@ int run(cli::Args& args) {
   std::future<config::FlightScenario> loading;
   unsigned long long loading_id = 0;
   std::optional<config::FlightScenario> next;
-  bool resume_after_switch = false;
-  double t_last = 0;  // the last sample time published
+  bool held_by_instructor = false;  // FREEZE, until RESUME (a scenario change holds it too)
+  double t_last = 0;                // the last sample time published
   auto answer = [&](unsigned long long id, bool ok, const std::string& why) {
     phase.last_command_id(id);
     phase.last_command_accepted(ok);
@@ -98,12 +99,13 @@ int run(cli::Args& args) {
     std::string what;
     switch (c.kind()) {
       case msg::FlightCommandKind::FREEZE:
+        held_by_instructor = true;
         freeze.freeze();
         what = "frozen";
         break;
       case msg::FlightCommandKind::RESUME:
-        if (next || loading.valid()) return answer(c.id(), false, "a scenario change is under way");
-        freeze.resume();
+        held_by_instructor = false;
+        if (!next) freeze.resume();  // otherwise once the new scenario starts
         what = "resumed";
         break;
       case msg::FlightCommandKind::SCENARIO:
@@ -134,7 +136,6 @@ int run(cli::Args& args) {
     if (loading.valid() && loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
       try {
         next = loading.get();
-        resume_after_switch = !freeze.frozen();
         freeze.freeze();  // fade to rest first
         answer(loading_id, true, "");
       } catch (const std::exception& e) {
@@ -149,7 +150,7 @@ int run(cli::Args& args) {
       t_offset = t_last + 1.0 / rate - samples[0].t;
       held_ticks = 0;
       phase.scenario(sc.name);
-      if (resume_after_switch) freeze.resume();
+      if (!held_by_instructor) freeze.resume();
       std::printf("%s: %s, %zu samples\n", kName, sc.name.c_str(), samples.size());
       std::fflush(stdout);
       acked = true;
