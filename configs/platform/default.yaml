@@ -31,6 +31,9 @@ actuator:
   max_velocity_mps: 0.5        # commanded speed limit
   max_acceleration_mps2: 6.0   # commanded acceleration limit (about 0.6 g)
   soft_zone_fraction: 0.2      # soft limiting acts over the outer 20% of each side's stroke
+  end_margin_m: 0.002          # engaged, the base's own reference keeps this clear of each end:
+                               # room for the servo's tracking error (its overshoot measured
+                               # 0.1 to 0.3 mm in the safety tests)
 pilot_head_m: [0.0, 0.0, -1.0] # seated pilot's head 1 m above the SRP
 servo:                         # simulated base: each actuator a second-order position servo
   bandwidth_hz: 12
@@ -44,4 +47,6 @@ profile:                       # engage and settle motions
   brake_jerk_mps3: 100.0       # a moving base is first braked to rest (at the command
                                # acceleration limit, reached in 60 ms), then profiled
   park_margin_m: 0.005
-command_timeout_s: 0.05        # commands older than this settle the base
+  engage_fade_s: 1.0           # entering ENGAGED, the commands fade in from neutral over this
+command_timeout_s: 0.05        # no fresh command for this long settles the base
+first_command_timeout_s: 20    # engaged at neutral, the base waits this long for a first command

@@ -117,7 +117,7 @@ int run(cli::Args& args) {
     }
     const bool fresh = cmd_box.try_take_newest(in);  // 2
     if (fresh) {
-      base.command(service::lengths_of(in.cmd));
+      base.command(service::base_command_of(in.cmd));
       ++received;
       st.command_seq(in.cmd.header().seq());
       st.command_sample_time_s(in.cmd.header().sample_time_s());
@@ -145,10 +145,13 @@ int run(cli::Args& args) {
   }
   cmd_in.stop();
   motion_in.stop();
+  const platform::BaseStatus& fin = base.status();
   std::printf(
-      "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, final mode %s\n",
-      kName, tick, received, seq, overruns, static_cast<unsigned long long>(base.status().faults),
-      platform::mode_name(base.status().mode));
+      "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, %llu setpoint "
+      "clips, %llu brake overrides, final mode %s\n",
+      kName, tick, received, seq, overruns, static_cast<unsigned long long>(fin.faults),
+      static_cast<unsigned long long>(fin.clamps),
+      static_cast<unsigned long long>(fin.brake_overrides), platform::mode_name(fin.mode));
   if (state_out.failures() > 0)
     std::printf("%s: %llu state writes failed\n", kName, state_out.failures());
   return 0;

@@ -131,8 +131,9 @@ int run(cli::Args& args) {
       s.max_abs[0], s.max_abs[1], s.max_abs[2], s.max_abs[3] / kDegToRad, s.max_abs[4] / kDegToRad,
       s.max_abs[5] / kDegToRad);
   std::printf(
-      "  limiting acted in %llu commands, hard clips %llu, platform faults %llu, final mode %s\n",
-      s.limited_commands, s.hard_clips, s.faults,
+      "  limiting acted in %llu commands, hard clips %llu, platform setpoint clips %llu, platform "
+      "faults %llu, final mode %s\n",
+      s.limited_commands, s.hard_clips, s.setpoint_clips, s.faults,
       platform::mode_name(static_cast<platform::Mode>(s.mode)));
   for (const auto& p : procs) {  // each service's own closing line: deadline misses, overruns
     const std::string text = p->output();
@@ -149,7 +150,7 @@ int run(cli::Args& args) {
     std::printf("  the recording missed samples (best-effort streams): see the counts above\n");
   const bool ok = c.motion > 0 && c.command > 0 &&
                   s.mode == static_cast<int>(platform::Mode::kParked) && s.hard_clips == 0 &&
-                  (complete || args.get("--streams") != "reliable");
+                  s.setpoint_clips == 0 && (complete || args.get("--streams") != "reliable");
   if (!ok)
     std::printf(
         "  NOT OK: the base did not park, the hard clip acted, or reliable streams lost samples\n");

@@ -52,8 +52,11 @@ int run(cli::Args& args) {
   // The filter and the limiter, shared by the sample thread (2) and this one (1, 3).
   std::mutex m;
   msg::PlatformPose pose;
-  unsigned long long seq = 0, samples = 0;
-  double t_prev = 0;
+  unsigned long long seq = 0, samples = 0, resets = 0;
+  double t_prev = 0, fault_until = -1;
+  // A reset is flagged on the poses for this long (s of sample time): longer than any gap a
+  // best-effort stream may leave, so the platform sees it and settles.
+  constexpr double kFaultHold = 0.1;
   service::StepGuard step_guard(dt_nominal);
 
   // 2. Each aircraft sample, on the thread that receives it. Declared after all it uses, so it
@@ -69,8 +72,17 @@ int run(cli::Args& args) {
           limiter.step(dt);
           filter.set_params(limiter.effective());
         }
-        filter.step(service::washout_input(a), dt);
-        service::fill_pose(pose, filter.output(), filter.rejected_steps());
+        // A non-finite aircraft sample is refused (the pose holds), and flagged: the flight
+        // model is broken, so the base is to settle.
+        if (!filter.step(service::washout_input(a), dt)) fault_until = t_prev + kFaultHold;
+        if (filter.resets() != resets) {  // its state went non-finite: reset to neutral
+          resets = filter.resets();
+          fault_until = t_prev + kFaultHold;
+          std::fprintf(stderr, "%s: non-finite filter state at t = %.3f s: reset to neutral\n",
+                       kName, t_prev);
+        }
+        service::fill_pose(pose, filter.output(), filter.rejected_steps(), resets,
+                           t_prev < fault_until);
         service::derive_header(pose.header(), a.header(), ++seq);
         pose_out.write(pose);
         ++samples;
@@ -127,10 +139,11 @@ int run(cli::Args& args) {
   }
   motion_in.stop();
   std::printf(
-      "%s: %llu samples, %llu rejected by the filter, %llu gaps clamped, %llu out of order, "
-      "%llu deadline misses while the stream ran\n",
-      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()),
-      step_guard.clamped(), step_guard.out_of_order(), motion_in.deadline_misses());
+      "%s: %llu samples, %llu rejected by the filter, %llu filter resets, %llu gaps clamped, "
+      "%llu out of order, %llu too soon, %llu deadline misses while the stream ran\n",
+      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), resets,
+      step_guard.clamped(), step_guard.out_of_order(), step_guard.too_soon(),
+      motion_in.deadline_misses());
   return 0;
 }
 

@@ -1,8 +1,10 @@
 // Multi-process tests of the distributed suite on loopback UDP. Each test has its own domain.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
+#include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
@@ -224,10 +226,11 @@ void kill_and_restart(int domain, const std::string& victim) {
   const unsigned long long before = st.commands_received();
   ASSERT_TRUE(ins.wait_state(
       [before](const msg::PlatformState& x) {
-        return x.mode() == 2 && x.commands_received() > before + 500;
+        return (x.mode() == 2 && x.commands_received() > before + 500) || x.faults() > 1;
       },
-      std::chrono::seconds(60)))
+      std::chrono::seconds(60), &st))
       << "the suite did not resume";
+  EXPECT_EQ(st.faults(), 1u) << "a second fault: " << service::text_of(st.fault());
 }
 
 TEST(Suite, KillingTheWashoutSettlesThePlatformAndARestartResumes) {
@@ -235,6 +238,68 @@ TEST(Suite, KillingTheWashoutSettlesThePlatformAndARestartResumes) {
 }
 TEST(Suite, KillingTheActuatorsSettlesThePlatformAndARestartResumes) {
   kill_and_restart(24, "actuators");
+}
+
+// A non-finite aircraft sample (the flight model broken) must not leave the base ENGAGED on a
+// frozen pose: the washout refuses it and flags its poses, the actuator block holds them off
+// and flags its commands, the platform faults with that reason in its state and settles.
+TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
+  Suite s(40, "nonfinite");
+  Instructor ins(40);
+  s.start_ready("platform", {"--engage"});
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config("AW4G")});
+  ASSERT_TRUE(ins.wait_state(kEngaged, std::chrono::seconds(30))) << "the base did not engage";
+
+  // The test is the flight model: level flight at 500 Hz, one NaN sample at 1 s, then level.
+  bus::ParticipantOptions o;
+  o.domain = 40;
+  o.qos_file = qos();
+  o.name = "test-flight";
+  bus::Participant part(o);
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
+      part, bus::topic::kAircraftMotion, part.stream_profile());
+  const auto match_end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (out.matched() < 1 && std::chrono::steady_clock::now() < match_end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GE(out.matched(), 1) << "the washout never matched";
+  std::atomic<bool> done{false};
+  std::thread flight([&] {
+    msg::AircraftMotion m;
+    m.specific_force({0, 0, -9.80665});
+    std::int64_t next = bus::monotonic_ns();
+    for (unsigned long long k = 1; k <= 5000 && !done; ++k) {
+      m.header().seq(k);
+      m.header().sample_time_s(static_cast<double>(k - 1) / 500);
+      m.specific_force()[1] = k == 500 ? std::nan("") : 0.0;
+      m.header().origin_stamp_ns(bus::monotonic_ns());
+      m.header().stamp_ns(m.header().origin_stamp_ns());
+      out.write(m);
+      next += 2'000'000;
+      bus::sleep_until_ns(next);
+    }
+  });
+  msg::PlatformState st;
+  const bool faulted = ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
+                                      std::chrono::seconds(15), &st);
+  done = true;
+  flight.join();
+  ASSERT_TRUE(faulted) << "the platform stayed engaged after a non-finite aircraft sample";
+  EXPECT_EQ(service::text_of(st.fault()), "actuator command flagged faulty upstream");
+  // Engaged and following up to the bad sample; nothing non-finite was ever written.
+  std::uint64_t received_engaged = 0;
+  for (const auto& h : ins.history()) {
+    if (h.mode() == 2) received_engaged = std::max(received_engaged, h.commands_received());
+    for (std::size_t a = 0; a < 6; ++a) ASSERT_TRUE(std::isfinite(h.setpoint()[a]));
+    EXPECT_EQ(h.setpoint_clips(), 0u);
+  }
+  EXPECT_GT(received_engaged, 200u) << "the base was not following before the bad sample";
+  // It settles on its own.
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) {
+        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+      },
+      std::chrono::seconds(60)));
 }
 
 TEST(Suite, ServicesRefuseBadConfigurationWithAClearMessage) {

@@ -8,6 +8,7 @@ motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flig
                offline/test_freeze.cpp LIBS motioncue_offline motioncue_config)
 motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
+          platform/test_base_safety.cpp
           platform/test_geometry_yaml.cpp
   LIBS motioncue_platform motioncue_config)
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)

@@ -35,7 +35,7 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
   const YAML::Node& root = doc.root();
   doc.reject_unknown(root,
                      {"name", "base_joints_m", "platform_joints_m", "actuator", "pilot_head_m",
-                      "servo", "profile", "command_timeout_s"},
+                      "servo", "profile", "command_timeout_s", "first_command_timeout_s"},
                      "");
   platform::Geometry g;
   g.name = doc.text(root, "name", "name");
@@ -45,13 +45,14 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
   const YAML::Node act = doc.map(root, "actuator", "actuator");
   doc.reject_unknown(act,
                      {"min_length_m", "max_length_m", "max_velocity_mps", "max_acceleration_mps2",
-                      "soft_zone_fraction"},
+                      "soft_zone_fraction", "end_margin_m"},
                      "actuator.");
   g.min_length = doc.number(act, "min_length_m", "actuator.min_length_m");
   g.max_length = doc.number(act, "max_length_m", "actuator.max_length_m");
   g.max_velocity = doc.number(act, "max_velocity_mps", "actuator.max_velocity_mps");
   g.max_acceleration = doc.number(act, "max_acceleration_mps2", "actuator.max_acceleration_mps2");
   g.soft_zone = doc.number(act, "soft_zone_fraction", "actuator.soft_zone_fraction");
+  g.end_margin = doc.number(act, "end_margin_m", "actuator.end_margin_m");
   if (!root["pilot_head_m"]) doc.fail(root, "pilot_head_m", "missing key");
   g.pilot_head = vec3(doc, root["pilot_head_m"], "pilot_head_m");
 
@@ -67,7 +68,7 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
   const YAML::Node prof = doc.map(root, "profile", "profile");
   doc.reject_unknown(prof,
                      {"max_velocity_mps", "max_acceleration_mps2", "max_jerk_mps3",
-                      "brake_jerk_mps3", "park_margin_m"},
+                      "brake_jerk_mps3", "park_margin_m", "engage_fade_s"},
                      "profile.");
   g.profile.max_velocity = doc.number(prof, "max_velocity_mps", "profile.max_velocity_mps");
   g.profile.max_acceleration =
@@ -75,7 +76,9 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
   g.profile.max_jerk = doc.number(prof, "max_jerk_mps3", "profile.max_jerk_mps3");
   g.profile.brake_jerk = doc.number(prof, "brake_jerk_mps3", "profile.brake_jerk_mps3");
   g.profile.park_margin = doc.number(prof, "park_margin_m", "profile.park_margin_m");
+  g.profile.engage_fade = doc.number(prof, "engage_fade_s", "profile.engage_fade_s");
   g.command_timeout = doc.number(root, "command_timeout_s", "command_timeout_s");
+  g.first_command_timeout = doc.number(root, "first_command_timeout_s", "first_command_timeout_s");
 
   const auto issues = platform::validate(g);
   if (!issues.empty()) {

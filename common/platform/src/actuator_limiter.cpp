@@ -64,6 +64,7 @@ bool LengthTracker::step(double tgt, double dt, double vmax, double amax, double
 
 const ActuatorCommand& ActuatorLimiter::step(const Lengths& raw, double dt) {
   cmd_.soft_mask = cmd_.rate_mask = cmd_.hard_mask = 0;
+  cmd_.fault = false;
   if (!(dt > 0) || !std::isfinite(dt)) {
     cmd_.fault = true;
     return cmd_;

@@ -36,6 +36,8 @@ std::vector<GeometryIssue> validate(Geometry& g) {
   positive(out, "actuator.max_acceleration_mps2", g.max_acceleration);
   if (!(g.soft_zone > 0 && g.soft_zone < 1))
     out.push_back({"actuator.soft_zone_fraction", "must be in (0, 1)"});
+  if (!(g.end_margin >= 0 && g.end_margin <= 0.1 * (g.max_length - g.min_length)))
+    out.push_back({"actuator.end_margin_m", "must be in [0, a tenth of the stroke]"});
   if (!finite(g.pilot_head)) out.push_back({"pilot_head_m", "is not finite"});
   positive(out, "servo.bandwidth_hz", g.servo.bandwidth);
   positive(out, "servo.damping", g.servo.damping);
@@ -49,7 +51,13 @@ std::vector<GeometryIssue> validate(Geometry& g) {
     out.push_back({"profile.park_margin_m", "must be in [0, stroke)"});
   if (g.profile.max_velocity > g.max_velocity)
     out.push_back({"profile.max_velocity_mps", "exceeds actuator.max_velocity_mps"});
-  positive(out, "command_timeout_s", g.command_timeout);
+  positive(out, "profile.engage_fade_s", g.profile.engage_fade);
+  // The watchdog is the base's last line: a timeout longer than a few tenths of a second is a
+  // watchdog switched off. The servo step must stay below it (MotionBase refuses longer steps).
+  if (!(g.command_timeout >= 0.005 && g.command_timeout <= 0.5))
+    out.push_back({"command_timeout_s", "must be in [0.005, 0.5] s"});
+  if (!(g.first_command_timeout >= g.command_timeout && g.first_command_timeout <= 600))
+    out.push_back({"first_command_timeout_s", "must be in [command_timeout_s, 600] s"});
   if (!out.empty()) return out;
 
   g.neutral = inverse_kinematics(g, Pose{});

@@ -32,6 +32,7 @@ SimulatedDriver::SimulatedDriver(const Geometry& g, const Lengths& initial) : g_
 }
 
 void SimulatedDriver::write(const Lengths& setpoint, double dt) {
+  if (!(dt > 0 && dt < 1)) return;  // a hardware driver would not integrate either
   const ServoParams& s = g_.servo;
   for (std::size_t i = 0; i < kNumActuators; ++i) {
     double& x = fb_.length[i];
@@ -44,12 +45,34 @@ void SimulatedDriver::write(const Lengths& setpoint, double dt) {
   }
 }
 
+namespace {
+
+bool finite(const Lengths& l) {
+  for (double x : l)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+// Quintic smoothstep: 0 to 1 with zero slope and curvature at both ends.
+double smoothstep5(double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  return u * u * u * (10 + u * (-15 + 6 * u));
+}
+
+}  // namespace
+
 MotionBase::MotionBase(const Geometry& g, ActuatorDriver& driver) : g_(g), driver_(driver), fk_(g) {
+  lim_.max_velocity = g.max_velocity;
+  lim_.max_acceleration = g.max_acceleration;
+  lim_.jerk = g.profile.brake_jerk;
+  lim_.lo = g.min_length + g.end_margin;
+  lim_.hi = g.max_length - g.end_margin;
   st_.feedback = driver_.read();
   for (std::size_t i = 0; i < kNumActuators; ++i) {
-    const double x = st_.feedback.length[i];
-    ref_[i] = {x, 0, 0, x};
-    st_.setpoint[i] = x;
+    // A driver that starts outside the stroke is held at the nearest end until it is moved.
+    const double x = std::clamp(st_.feedback.length[i], g.min_length, g.max_length);
+    ref_[i] = {std::isfinite(x) ? x : g.neutral[i], 0, 0};
+    st_.setpoint[i] = ref_[i].x;
   }
 }
 
@@ -57,28 +80,30 @@ void MotionBase::start_profile(const std::vector<Lengths>& targets) {
   if (&targets != &targets_) targets_ = targets;
   braking_ = false;
   for (const auto& r : ref_) braking_ = braking_ || r.v != 0 || r.a != 0;
-  if (braking_) return;  // run_profile() plans once the reference is at rest
-  Lengths from;
-  for (std::size_t i = 0; i < kNumActuators; ++i) from[i] = ref_[i].x;
-  profile_ = Profile(from, targets_.front(), g_.profile);
-  profile_t_ = 0;
+  planned_ = false;  // run_profile() plans once the reference is at rest
 }
 
 void MotionBase::run_profile(double dt) {
   if (braking_) {
     bool rest = true;
-    for (auto& r : ref_) {
-      rest = brake_step(r.x, r.v, r.a, g_.max_acceleration, g_.profile.brake_jerk, dt) && rest;
-      r.target = r.x;
-    }
-    if (rest) start_profile(targets_);
+    for (auto& r : ref_)  // the brake that the ENGAGED reference keeps viable (reference.hpp)
+      rest = brake_step(r.x, r.v, r.a, lim_.max_acceleration, lim_.jerk, dt) && rest;
+    braking_ = !rest;
+    return;
+  }
+  if (!planned_) {  // planned at rest (the brake is done), on a tick of its own
+    Lengths from;
+    for (std::size_t i = 0; i < kNumActuators; ++i) from[i] = ref_[i].x;
+    profile_ = Profile(from, targets_.front(), g_.profile);
+    profile_t_ = 0;
+    planned_ = true;
     return;
   }
   profile_t_ += dt;
   for (std::size_t i = 0; i < kNumActuators; ++i) {
     const double x = profile_.position(i, profile_t_);
     const double v = (x - ref_[i].x) / dt;
-    ref_[i] = {x, v, (v - ref_[i].v) / dt, x};
+    ref_[i] = {x, v, (v - ref_[i].v) / dt};
   }
   if (profile_t_ < profile_.duration()) return;
   for (auto& r : ref_) r.v = r.a = 0;  // the quintic ends at rest
@@ -86,8 +111,9 @@ void MotionBase::run_profile(double dt) {
   if (!targets_.empty()) {
     start_profile(targets_);
   } else if (st_.mode == Mode::kEngaging) {
-    st_.mode = Mode::kEngaged;
-    cmd_age_ = 0;
+    st_.mode = Mode::kEngaged;  // at neutral, following once the commands are live
+    engaged_t_ = 0;
+    live_ = false;
   } else if (st_.mode == Mode::kSettling) {
     st_.mode = Mode::kParked;
   }
@@ -99,7 +125,8 @@ bool MotionBase::engage(std::string* why) {
     return false;
   }
   st_.mode = Mode::kEngaging;
-  have_cmd_ = false;
+  have_cmd_ = false;  // commands from before the engage are not followed
+  cmd_age_ = 0;
   start_profile({g_.neutral});
   return true;
 }
@@ -145,36 +172,111 @@ void MotionBase::fault(const std::string& why) {
   }
 }
 
-void MotionBase::command(const Lengths& lengths) {
-  cmd_ = lengths;
+void MotionBase::command(const BaseCommand& c) {
+  if (!std::isfinite(c.sample_time) || (have_cmd_ && !(c.sample_time > cmd_.sample_time))) {
+    ++st_.stale_commands;  // not after the previous (a repeat, or time gone back): not fresh
+    return;
+  }
+  // Speed and acceleration of the command from its sample times; zero across a gap or at first.
+  const double dt = c.sample_time - cmd_.sample_time;
+  const bool derive = have_cmd_ && finite(c.length) && finite(cmd_.length) && std::isfinite(dt) &&
+                      dt <= g_.command_timeout;
+  // The latency estimate restarts with the stream (first command, or after a gap); it follows
+  // any faster arrival at once and a slower one at 1 ms per second (clock drift).
+  const double latency = now_ - c.sample_time;
+  latency_ = derive ? std::min(latency, latency_) : latency;
+  for (std::size_t i = 0; i < kNumActuators; ++i) {
+    const double v =
+        derive ? std::clamp((c.length[i] - cmd_.length[i]) / dt, -g_.max_velocity, g_.max_velocity)
+               : 0.0;
+    cmd_a_[i] =
+        derive ? std::clamp((v - cmd_v_[i]) / dt, -g_.max_acceleration, g_.max_acceleration) : 0.0;
+    cmd_v_[i] = v;
+  }
+  cmd_ = c;
   have_cmd_ = true;
   cmd_age_ = 0;
 }
 
-const BaseStatus& MotionBase::step(double dt) {
-  cmd_age_ += dt;
-  if (st_.mode == Mode::kEngaged && have_cmd_) {
-    bool finite = true;
-    for (double l : cmd_) finite = finite && std::isfinite(l);
-    if (!finite) {
-      fault("non-finite actuator command");
-    } else if (cmd_age_ > g_.command_timeout) {
-      fault("actuator commands stopped");
+void MotionBase::watch_commands() {
+  if (!live_) {
+    // Engaged at neutral: following starts with a fresh command (its age ran on through
+    // ENGAGING, so one from a stream that stopped is never followed), faded in from here.
+    if (!have_cmd_ || cmd_age_ > g_.command_timeout) {
+      if (engaged_t_ > g_.first_command_timeout) fault("no actuator command since engaged");
+      return;
     }
+    live_ = true;
+    live_t_ = 0;
   }
-  if (!st_.feedback.healthy && st_.mode != Mode::kFault && st_.mode != Mode::kParked)
-    fault("driver reports a fault");
+  if (cmd_.fault) {
+    fault("actuator command flagged faulty upstream");
+  } else if (!finite(cmd_.length)) {
+    fault("non-finite actuator command");
+  } else if (cmd_age_ > g_.command_timeout) {
+    fault("actuator commands stopped");
+  } else {
+    for (double l : cmd_.length)
+      if (!(l >= g_.min_length && l <= g_.max_length))
+        return fault("actuator command outside the stroke");
+  }
+}
+
+void MotionBase::follow(double dt) {
+  // The command, extrapolated on its own time (from its sample time plus the least latency) with
+  // its own speed and acceleration: the servo runs faster than the commands come, and takes
+  // them a tick late now and then. Faded in from neutral after entering ENGAGED.
+  const double fade = live_ ? smoothstep5(live_t_ / g_.profile.engage_fade) : 0.0;
+  const double tau = std::clamp(now_ - cmd_.sample_time - latency_, 0.0, g_.command_timeout);
+  for (std::size_t i = 0; i < kNumActuators; ++i) {
+    double x = g_.neutral[i], v = 0, a = 0;
+    if (live_) {
+      const double off = cmd_.length[i] - g_.neutral[i];
+      v = cmd_v_[i] + cmd_a_[i] * tau;
+      x += fade * (off + (cmd_v_[i] + 0.5 * cmd_a_[i] * tau) * tau);
+      v *= fade;
+      a = fade * cmd_a_[i];
+    }
+    if (track_step(ref_[i], x, v, a, lim_, dt)) ++st_.brake_overrides;
+  }
+}
+
+const BaseStatus& MotionBase::step(double dt) {
+  if (!(dt >= kMinStep && dt <= g_.command_timeout)) {  // NaN fails too
+    ++st_.invalid_steps;
+    if (st_.mode != Mode::kParked && st_.mode != Mode::kFault) fault("invalid servo step");
+    return st_;  // nothing moves, nothing is written
+  }
+  cmd_age_ += dt;
+  now_ += dt;
+  latency_ += 1e-3 * dt;
+  if (st_.mode == Mode::kEngaged) {
+    engaged_t_ += dt;
+    live_t_ += dt;
+    watch_commands();
+  }
+  const bool feedback_ok =
+      st_.feedback.healthy && finite(st_.feedback.length) && finite(st_.feedback.velocity);
+  if (!feedback_ok && st_.mode != Mode::kFault && st_.mode != Mode::kParked)
+    fault(st_.feedback.healthy ? "driver feedback not finite" : "driver reports a fault");
 
   if (st_.mode == Mode::kEngaged) {
-    const Lengths& target = have_cmd_ ? cmd_ : g_.neutral;  // neutral until a first command
-    for (std::size_t i = 0; i < kNumActuators; ++i)
-      ref_[i].step(target[i], dt, g_.max_velocity, g_.max_acceleration, g_.min_length,
-                   g_.max_length);
+    follow(dt);
   } else if (!targets_.empty()) {
     run_profile(dt);  // ENGAGING, SETTLING, or FAULT still settling
   }
-  for (std::size_t i = 0; i < kNumActuators; ++i)
-    st_.setpoint[i] = std::clamp(ref_[i].x, g_.min_length, g_.max_length);
+  bool clamped = false;
+  for (std::size_t i = 0; i < kNumActuators; ++i) {
+    const double x = ref_[i].x;
+    if (!(x >= g_.min_length && x <= g_.max_length)) {  // the last clamp: never expected to act
+      clamped = true;
+      st_.setpoint[i] =
+          std::isfinite(x) ? std::clamp(x, g_.min_length, g_.max_length) : st_.setpoint[i];
+    } else {
+      st_.setpoint[i] = x;
+    }
+  }
+  if (clamped) ++st_.clamps;
   driver_.write(st_.setpoint, dt);
   st_.feedback = driver_.read();
   pose_current_ = false;

@@ -21,9 +21,16 @@ double Profile::position(std::size_t i, double t) const {
 }
 
 bool brake_step(double& x, double& v, double& a, double a_max, double j_max, double dt) {
-  if (std::abs(v) <= j_max * dt * dt && std::abs(a) <= j_max * dt) {
-    x += v * dt;  // the last bit of speed: within one tick of jerk and acceleration
+  if (v == 0 && a == 0) return true;
+  // The last bit of speed, taken in one tick: x stays, so this tick's acceleration is -v/dt, and
+  // the next tick's (back to zero) is v/dt. Both within a tick of jerk: the state stays what
+  // the written positions show, so whatever follows the brake starts from the truth.
+  if (std::abs(v) <= j_max * dt * dt && std::abs(a + v / dt) <= j_max * dt) {
+    a = -v / dt;
     v = 0;
+    return false;
+  }
+  if (v == 0 && std::abs(a) <= j_max * dt) {
     a = 0;
     return true;
   }

@@ -17,7 +17,8 @@ const PiecewiseLinearCost& PiecewiseLinearCost::instance() {
 }
 
 int PiecewiseLinearCost::segment(double e) {
-  if (!(e >= kLo)) return 0;  // also NaN: the caller's state is already invalid
+  if (!(e >= kLo)) return 0;             // also NaN: the caller's state is already invalid
+  if (!(e < kHi)) return kSegments - 1;  // before the cast: floor of a huge e is no int
   const int j = static_cast<int>(std::floor((e - kLo) / kWidth));
   return j >= kSegments ? kSegments - 1 : j;
 }

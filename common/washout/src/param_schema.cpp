@@ -109,7 +109,8 @@ ParamSchema::ParamSchema() {
           &ChannelParams::K1;
       add("K2", "K_" + sfx + "2", "1/s", 1, 0.01, 100, 2, "tilt low-pass 2 zeta w_n").field =
           &ChannelParams::K2;
-      add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0, 10, 1, "tilt-rate limit").field =
+      // Not zero: a zero limit freezes the tilt wherever it stands.
+      add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0.1, 10, 1, "tilt-rate limit").field =
           &ChannelParams::tilt_rate_limit;
     }
     add("K3", "K_" + sfx + "3", "1/s", 1, 0.001, 50, 0.2, "rotational high-pass break frequency")
@@ -194,6 +195,15 @@ std::string second_order_unstable(double a, double b, double dt) {
   return {};
 }
 
+// L1 norm of the impulse response of K1 / (s^2 + K2 s + K1): the largest output for an input
+// bounded by 1. Each half cycle of an underdamped response is q times the one before.
+double low_pass_l1(double K1, double K2) {
+  const double zeta = K2 / (2 * std::sqrt(K1));
+  if (zeta >= 1) return 1.0;
+  const double q = std::exp(-kPi * zeta / std::sqrt(1 - zeta * zeta));
+  return (1 + q) / (1 - q);
+}
+
 std::string first_order_unstable(double k, double dt) {
   if (!(k > 0)) return "needs a positive break frequency";
   if (!(k * dt < 2)) return "unstable at dt = " + fmt(dt) + " s (needs k*dt < 2)";
@@ -230,6 +240,20 @@ std::vector<ParamIssue> validate(const WashoutParams& p, double dt) {
         issues.push_back({g + "K1", "tilt low-pass (K1, K2) " + m});
       if (auto m = first_order_unstable(ch.K3, dt); !m.empty())
         issues.push_back({g + "K3", "rotational high-pass " + m});
+      const double tilt = ch.f_limit / kGravity * low_pass_l1(ch.K1, ch.K2) / kDegToRad;
+      const double held = ch.P0[3] * ch.w_limit / ch.K3 / kDegToRad;
+      auto deg = [](double d) { return fmt(std::round(10 * d) / 10) + " deg"; };
+      if (tilt > kTiltCeilingDeg) {
+        issues.push_back({g + "f_limit_mps2",
+                          "tilt coordination can reach " + deg(tilt) + " (f_limit_mps2 / g " +
+                              "through the tilt low-pass K1, K2): above the ceiling of " +
+                              deg(kTiltCeilingDeg)});
+      } else if (tilt + held > kAttitudeCeilingDeg) {
+        issues.push_back(
+            {g + "P40", "tilt (" + deg(tilt) + ") plus the high-pass held by a sustained " +
+                            "rate at w_limit_dps (P40 * w_limit / K3 = " + deg(held) +
+                            ") is above the attitude ceiling of " + deg(kAttitudeCeilingDeg)});
+      }
     } else {
       if (auto m = first_order_unstable(ch.Kzb, dt); !m.empty())
         issues.push_back({g + "Kzb", "heave pre-filter " + m});

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "motioncue/washout/cost.hpp"
+#include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::washout {
 
@@ -19,6 +20,13 @@ bool finite(const Vec3& v) {
 
 WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head)
     : params_(params), r_p_(pilot_head) {
+  // A P whose slope is zero returns to its reference at the rate declared for that reference.
+  const ParamSchema& schema = ParamSchema::instance();
+  for (std::size_t c = 0; c < kNumPairs; ++c)
+    for (std::size_t i = 0; i < 4; ++i) {
+      const ParamSpec* s = schema.find(ParamSchema::groups()[c], "P" + std::to_string(i + 1) + "0");
+      return_rate_[c][i] = s->rate_limit * s->to_si;
+    }
   reset();
 }
 
@@ -66,7 +74,25 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
     adapt(c, dt);
   }
   form_outputs(dt);
+  if (!state_finite()) {
+    reset();
+    ++resets_;
+  }
   return true;
+}
+
+bool WashoutFilter::state_finite() const {
+  // One sum: a NaN or an infinity anywhere makes it non-finite. Every state reaches the outputs,
+  // the cost or the gradient within the pass (the sensitivities through dJ/dP).
+  double sum = 0;
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    const ChannelState& s = ch_[c];
+    sum += s.xi + s.S + s.Sd + s.bH + s.bHd + s.chi + s.bL + s.bLd + s.bT + s.J;
+    for (std::size_t i = 0; i < 4; ++i) sum += s.P[i] + s.dJdP[i];
+    for (std::size_t i = 0; i < 3; ++i) sum += s.sig[i] + s.sigd[i];
+    sum += s.eta + s.zeta;
+  }
+  return std::isfinite(sum + out_.w_S.sum() + out_.w_S_dot.sum() + out_.f_p.sum());
 }
 
 void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
@@ -144,11 +170,17 @@ void WashoutFilter::adapt(std::size_t c, double dt) {
   s.dJdP[3] = -cp[1] * s.etad + cp[4] * s.etad + cp[5] * s.eta + cp[9];
 
   // Steepest descent (4) on the deviation from the reference, then the limiting blocks.
-  // With G_i = 0 nothing is added, so P_i = P_i0 holds bit for bit.
+  // With G_i = 0 the deviation returns to zero through the eq. (5) limiter at the rate declared
+  // for P_i0: a set switched live to G = 0 becomes the classical filter again, and one that
+  // starts at G = 0 holds P_i = P_i0 bit for bit (nothing is added to a zero deviation).
   const double lo[4] = {0, k.band_lo * k.P0[1], k.band_lo * k.P0[2], 0};
   const double hi[4] = {k.P0[0], k.band_hi * k.P0[1], k.band_hi * k.P0[2], k.P0[3]};
   for (std::size_t i = 0; i < 4; ++i) {
-    if (k.G[i] != 0) s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
+    if (k.G[i] != 0) {
+      s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
+    } else if (s.d[i] != 0) {
+      rate_limit_step(s.d[i], 0.0, return_rate_[c][i], dt);  // (5)
+    }
     s.P[i] = std::clamp(k.P0[i] + s.d[i], lo[i], hi[i]);
     s.d[i] = s.P[i] - k.P0[i];
   }

@@ -1,5 +1,6 @@
 #include "motioncue/service/convert.hpp"
 
+#include <limits>
 #include <map>
 
 #include "motioncue/dds/runtime.hpp"
@@ -32,7 +33,8 @@ Vec3 get(const std::array<double, 3>& a) {
 }
 }  // namespace
 
-void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected) {
+void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected,
+               unsigned long long resets, bool fault) {
   put(p.position(), o.S);
   put(p.velocity(), o.S_dot);
   put(p.acceleration(), o.S_ddot);
@@ -43,9 +45,15 @@ void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned l
   for (std::size_t c = 0; c < 3; ++c)
     for (std::size_t i = 0; i < 4; ++i) p.adaptive_p()[4 * c + i] = o.P[c][i];
   p.rejected_samples(rejected);
+  p.filter_resets(resets);
+  p.fault(fault);
 }
 
 platform::Pose pose_of(const msg::PlatformPose& p) {
+  if (p.fault()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {Vec3::Constant(nan), Vec3::Constant(nan)};
+  }
   return {get(p.position()), get(p.attitude())};
 }
 
@@ -62,8 +70,8 @@ void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
   c.hard_clips(hard_clips);
 }
 
-platform::Lengths lengths_of(const msg::ActuatorCommand& c) {
-  return c.length();
+platform::BaseCommand base_command_of(const msg::ActuatorCommand& c) {
+  return {c.length(), c.header().sample_time_s(), c.fault()};
 }
 
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose) {
@@ -74,6 +82,10 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const plat
   put(s.attitude(), pose.beta);
   set_text(s.fault(), b.fault);
   s.faults(b.faults);
+  s.setpoint_clips(b.clamps);
+  s.brake_overrides(b.brake_overrides);
+  s.invalid_steps(b.invalid_steps);
+  s.stale_commands(b.stale_commands);
 }
 
 void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) {

@@ -61,8 +61,9 @@ struct Recorder::Impl {
     command_csv.header(cols(cc));
     std::vector<std::string> sc{"tick", "mode"};
     for (int i = 1; i <= 6; ++i) sc.push_back("m" + std::to_string(i));
-    for (const char* c : {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received",
-                          "command_seq", "command_latency_ns", "taken"})
+    for (const char* c :
+         {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received", "command_seq",
+          "command_latency_ns", "taken", "setpoint_clips", "brake_overrides"})
       sc.push_back(c);
     state_csv.header(cols(sc));
     phase_csv.header(cols({"on_ground", "touchdown", "turbulence", "frozen"}));
@@ -154,9 +155,12 @@ std::size_t Recorder::poll() {
     r.state_csv.value(static_cast<double>(s.command_seq()));
     r.state_csv.value(static_cast<double>(s.command_latency_ns()));
     r.state_csv.value(static_cast<double>(s.taken_count()));
+    r.state_csv.value(static_cast<double>(s.setpoint_clips()));
+    r.state_csv.value(static_cast<double>(s.brake_overrides()));
     r.state_csv.end_row();
     stats_.mode = s.mode();
     stats_.faults = s.faults();
+    stats_.setpoint_clips = s.setpoint_clips();
     stats_.commands_received = s.commands_received();
     if (s.commands_received() > 0)
       stats_.max_latency_ns = std::max<long long>(stats_.max_latency_ns, s.command_latency_ns());

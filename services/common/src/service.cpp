@@ -97,6 +97,10 @@ std::optional<double> StepGuard::dt(double t) {
     ++out_of_order_;
     return std::nullopt;
   }
+  if (dt < min_ * dt_) {
+    ++too_soon_;
+    return std::nullopt;
+  }
   if (dt > max_ * dt_) {
     dt = max_ * dt_;
     ++clamped_;

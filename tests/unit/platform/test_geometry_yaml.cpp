@@ -44,15 +44,25 @@ TEST(GeometryYaml, ErrorsNameFileLineAndField) {
   EXPECT_EQ(error_of("  max_length_m: 1.042", "  max_length_m: 0.7"),
             "geo.yaml:30: actuator.max_length_m: must be greater than min_length_m");
   EXPECT_EQ(error_of("  damping: 0.9", "  damping: -1"),
-            "geo.yaml:37: servo.damping: must be a positive number");
+            "geo.yaml:40: servo.damping: must be a positive number");
   EXPECT_EQ(error_of("  soft_zone_fraction: 0.2 ", "  soft_zone_fraction: 1.5 "),
             "geo.yaml:33: actuator.soft_zone_fraction: must be in (0, 1)");
   EXPECT_EQ(error_of("  bandwidth_hz: 12", "  bandwidth_hz: 12\n  gain: 3"),
-            "geo.yaml:37: servo.gain: unknown key");
+            "geo.yaml:40: servo.gain: unknown key");
   EXPECT_NE(error_of("  - \\[0.366389, -0.436645, 0.000000\\]", "  - [0.366389, -0.436645]")
                 .find("platform_joints_m[1]: must be a list [x, y, z] in metres"),
             std::string::npos);
   EXPECT_NE(error_of("command_timeout_s: 0.05 ", "").find("command_timeout_s: missing key"),
+            std::string::npos);
+  // A watchdog of seconds is a watchdog switched off; a margin that eats the stroke is no margin.
+  EXPECT_EQ(error_of("command_timeout_s: 0.05 ", "command_timeout_s: 1e9 "),
+            "geo.yaml:51: command_timeout_s: must be in [0.005, 0.5] s");
+  EXPECT_EQ(error_of("  end_margin_m: 0.002 ", "  end_margin_m: 0.1 "),
+            "geo.yaml:34: actuator.end_margin_m: must be in [0, a tenth of the stroke]");
+  EXPECT_NE(
+      error_of("first_command_timeout_s: 20 ", "").find("first_command_timeout_s: missing key"),
+      std::string::npos);
+  EXPECT_NE(error_of("  engage_fade_s: 1.0 ", "").find("profile.engage_fade_s: missing key"),
             std::string::npos);
 }
 

@@ -43,6 +43,7 @@ TEST(ActuatorLimiter, AMillionRandomInputsStayInsideStrokeSpeedAndAcceleration) 
   const double dt = 0.002;
   Lengths prev_x = lim.command().length, prev_v{};
   Lengths raw = g.neutral;
+  long flagged = 0, bad_inputs = 0;
   for (int k = 0; k < 1'000'000; ++k) {
     // Mixed: smooth wandering, jumps far outside the stroke, and non-finite values.
     for (std::size_t i = 0; i < kNumActuators; ++i) {
@@ -59,6 +60,11 @@ TEST(ActuatorLimiter, AMillionRandomInputsStayInsideStrokeSpeedAndAcceleration) 
         raw[i] += (u(rng) - 0.5) * 0.004;
     }
     const ActuatorCommand& c = lim.step(raw, dt);
+    bool bad = false;
+    for (double r : raw) bad = bad || !std::isfinite(r);
+    bad_inputs += bad;
+    flagged += c.fault;
+    ASSERT_EQ(c.fault, bad) << "step " << k;  // flagged exactly while an input is bad
     for (std::size_t i = 0; i < kNumActuators; ++i) {
       const double x = c.length[i];
       ASSERT_TRUE(std::isfinite(x));
@@ -72,8 +78,9 @@ TEST(ActuatorLimiter, AMillionRandomInputsStayInsideStrokeSpeedAndAcceleration) 
       prev_v[i] = v;
     }
   }
-  EXPECT_TRUE(lim.command().fault);  // the non-finite inputs were seen
-  EXPECT_EQ(lim.hard_clips(), 0u);   // and the braking kept the hard clip idle
+  EXPECT_GT(flagged, 1000);  // the non-finite inputs were seen
+  EXPECT_EQ(flagged, bad_inputs);
+  EXPECT_EQ(lim.hard_clips(), 0u);  // and the braking kept the hard clip idle
 }
 
 TEST(ActuatorLimiter, SmoothInputsInsideTheSoftZonePassExactly) {
@@ -106,7 +113,11 @@ TEST(ActuatorLimiter, NonFiniteInputHoldsTheLastValidTargetAndFaults) {
     ASSERT_TRUE(std::isfinite(c.length[2]));
   }
   EXPECT_EQ(lim.command().length[2], raw[2]);  // arrived, smoothly, at the last valid target
-  EXPECT_TRUE(lim.command().fault);            // latched
+  EXPECT_TRUE(lim.command().fault);            // flagged while the input is bad
+  // The first valid input clears it: the fault bit says "this command holds a bad input off",
+  // so a single bad pose cannot keep the base from ever engaging again.
+  EXPECT_FALSE(lim.step(raw, 0.002).fault);
+  EXPECT_TRUE(lim.step(bad, 0.002).fault);
   lim.reset();
   EXPECT_FALSE(lim.command().fault);
 }

@@ -22,6 +22,27 @@ TEST(Text, RoundTripsCutsToFitAndZeroFills) {
   EXPECT_EQ(text_of(a), "yyyyyyyy");
 }
 
+// A pose the washout flags (its filter was reset) reaches the actuator block as a non-finite
+// pose, which the limiter holds off and flags in turn; the platform takes the flag and the
+// command's sample time with the lengths.
+TEST(Convert, AFaultedPoseIsHeldOffAndTheFlagReachesTheBase) {
+  msg::PlatformPose p;
+  p.position({0.01, 0.02, 0.03});
+  EXPECT_TRUE(pose_of(p).S.allFinite());
+  p.fault(true);
+  EXPECT_FALSE(pose_of(p).S.allFinite());
+  EXPECT_FALSE(pose_of(p).beta.allFinite());
+
+  msg::ActuatorCommand c;
+  c.length({1, 2, 3, 4, 5, 6});
+  c.header().sample_time_s(12.5);
+  c.fault(true);
+  const platform::BaseCommand b = base_command_of(c);
+  EXPECT_EQ(b.length, c.length());
+  EXPECT_EQ(b.sample_time, 12.5);
+  EXPECT_TRUE(b.fault);
+}
+
 // The platform state carries the base's fault and refusal reasons in 64-byte arrays: every
 // reason the base gives fits whole.
 TEST(Text, EveryMotionBaseReasonFitsThePlatformState) {
@@ -40,7 +61,7 @@ TEST(Text, EveryMotionBaseReasonFitsThePlatformState) {
   ASSERT_TRUE(base.engage());
   keep(base.engage(&why), why);
   for (int i = 0; i < 20000 && base.status().mode != platform::Mode::kEngaged; ++i) base.step(1e-3);
-  base.command(g.neutral);  // one command, then silence: it faults
+  base.command({g.neutral, 0.0});  // one command, then silence: it faults
   for (int i = 0; i < 1000 && base.status().mode != platform::Mode::kFault; ++i) base.step(1e-3);
   ASSERT_EQ(base.status().mode, platform::Mode::kFault);
   reasons.push_back(base.status().fault);

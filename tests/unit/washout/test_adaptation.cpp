@@ -4,6 +4,7 @@
 
 #include "config_files.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/washout/param_schema.hpp"
 #include "motioncue/washout/washout_filter.hpp"
 
 namespace motioncue::washout {
@@ -163,6 +164,66 @@ TEST(Filter, NonFiniteInputOrStepIsRejectedAndChangesNothing) {
   EXPECT_EQ(f.output().S, before.S);
   EXPECT_EQ(f.output().beta, before.beta);
   EXPECT_EQ(f.output().P, before.P);
+}
+
+// The supervisor switches sets live: from an adaptive set to CW the slopes ramp to zero. Then
+// P must go back to P0 (a zero slope leaves no gradient to bring it there), through the eq. (5)
+// limiter at the rate declared for P_i0, and land on it exactly: the filter is the classical
+// one again.
+TEST(Adaptive, ASwitchToZeroSlopesReturnsPToItsReferenceAtTheDeclaredRate) {
+  const WashoutParams aw = load("AW4G");
+  WashoutFilter f(aw);
+  for (int k = 0; k < 10 * 500; ++k) f.step(rich_input(k * kDt), kDt);
+  const auto adapted = f.output().P;
+  ASSERT_LT(adapted[1][0], aw.ch[1].P0[0] - 0.01) << "the input should have lowered P_y1";
+  WashoutParams zero = aw;
+  for (auto& c : zero.ch) c.G = {0, 0, 0, 0};
+  f.set_params(zero);
+  const auto& schema = ParamSchema::instance();
+  const double rate_p1 = schema.find("sway_roll.P10")->rate_limit;  // 1/s, to_si 1
+  auto prev = f.output().P;
+  int k = 0;
+  for (; k < 60 * 500; ++k) {
+    f.step(rich_input(10 + k * kDt), kDt);
+    const auto& P = f.output().P;
+    for (std::size_t c = 0; c < kNumPairs; ++c)
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double r =
+            schema.find(ParamSchema::groups()[c] + ".P" + std::to_string(i + 1) + "0")->rate_limit;
+        ASSERT_LE(std::abs(P[c][i] - prev[c][i]), r * kDt * (1 + 1e-9)) << c << " " << i;
+      }
+    prev = P;
+    bool home = true;
+    for (std::size_t c = 0; c < kNumPairs; ++c) home = home && P[c] == aw.ch[c].P0;
+    if (home) break;
+  }
+  for (std::size_t c = 0; c < kNumPairs; ++c) EXPECT_EQ(f.output().P[c], aw.ch[c].P0) << c;
+  // As fast as the limit allows: the largest deviation over its rate, within a step.
+  const double need = (aw.ch[1].P0[0] - adapted[1][0]) / rate_p1;
+  EXPECT_GE(k * kDt, need - 2 * kDt);
+}
+
+// Only a set that validate() refuses can drive the state non-finite (here an unlimited input on
+// a huge specific force: inf - inf in the gradient). The filter then resets to neutral and
+// counts it: no NaN stays in its state, and it works again at once.
+TEST(Filter, ANonFiniteStateResetsTheFilterToNeutral) {
+  WashoutParams p = load("AW4G");
+  p[Pair::kSurgePitch].f_limit = INFINITY;  // refused by validate(), not by the filter
+  WashoutFilter f(p);
+  for (int k = 0; k < 100; ++k) f.step(rich_input(k * kDt), kDt);
+  EXPECT_EQ(f.resets(), 0u);
+  WashoutInput huge = rich_input(0.2);
+  huge.f_AA[0] = 1e300;
+  EXPECT_TRUE(f.step(huge, kDt));
+  EXPECT_EQ(f.resets(), 1u);
+  EXPECT_EQ(f.output().S, Vec3::Zero());
+  EXPECT_EQ(f.output().beta, Vec3::Zero());
+  for (std::size_t c = 0; c < kNumPairs; ++c) EXPECT_EQ(f.output().P[c], p.ch[c].P0);
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(f.step(rich_input(k * kDt), kDt));
+    ASSERT_TRUE(f.output().S.allFinite() && f.output().beta.allFinite());
+  }
+  EXPECT_EQ(f.resets(), 1u);
 }
 
 }  // namespace

@@ -50,5 +50,17 @@ TEST(Cost, PiecewiseLinearKeepsItsEndSlopesOutside) {
   EXPECT_NE(pl.slope(0.50), pl.slope(0.55));
 }
 
+// A huge or infinite error must not reach the float-to-int conversion of the segment lookup
+// (undefined behaviour for values an int cannot hold): it takes the end segment's slope.
+TEST(PiecewiseLinear, HugeAndInfiniteErrorsTakeTheEndSlopes) {
+  const double hi = cost_slope(CostOrder::kPiecewiseLinear, 1.99);
+  const double lo = cost_slope(CostOrder::kPiecewiseLinear, -1.99);
+  for (double e : {2.5, 1e10, 1e300, HUGE_VAL})
+    EXPECT_EQ(cost_slope(CostOrder::kPiecewiseLinear, e), hi) << e;
+  for (double e : {-2.5, -1e10, -1e300, -HUGE_VAL})
+    EXPECT_EQ(cost_slope(CostOrder::kPiecewiseLinear, e), lo) << e;
+  EXPECT_TRUE(std::isfinite(cost_value(CostOrder::kPiecewiseLinear, 1e300)));
+}
+
 }  // namespace
 }  // namespace motioncue::washout

@@ -35,7 +35,7 @@ struct ActuatorCommand {
   std::uint8_t soft_mask = 0;  // bit i: the soft map changed actuator i's length
   std::uint8_t rate_mask = 0;  // bit i: the velocity or acceleration limit acted
   std::uint8_t hard_mask = 0;  // bit i: the last hard clip acted (should never happen)
-  bool fault = false;          // a non-finite input was held off (latched until reset)
+  bool fault = false;          // this step held a non-finite input (or dt) off
   std::uint8_t limited() const { return soft_mask | rate_mask | hard_mask; }
 };
 
@@ -44,7 +44,7 @@ class ActuatorLimiter {
   explicit ActuatorLimiter(const Geometry& g);
 
   // One step from raw lengths. A non-finite length holds that actuator's last valid target and
-  // raises the fault; the output keeps moving smoothly within the limits.
+  // raises the fault for this step; the output keeps moving smoothly within the limits.
   const ActuatorCommand& step(const Lengths& raw, double dt);
   const ActuatorCommand& command() const { return cmd_; }
   std::uint64_t hard_clips() const { return hard_clips_; }

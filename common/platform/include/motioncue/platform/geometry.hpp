@@ -27,6 +27,7 @@ struct ProfileParams {
   double max_jerk = 0;          // m/s^3
   double brake_jerk = 0;        // m/s^3: bringing a moving base to rest before a profile
   double park_margin = 0;       // m: parked length above the minimum length
+  double engage_fade = 0;       // s: entering ENGAGED, the commands fade in from neutral
 };
 
 struct Geometry {
@@ -37,10 +38,13 @@ struct Geometry {
   double max_velocity = 0;                     // m/s: command velocity limit
   double max_acceleration = 0;                 // m/s^2: command acceleration limit
   double soft_zone = 0;                        // -: fraction m of the stroke on each side
-  Vec3 pilot_head = Vec3::Zero();              // m: pilot's head from the SRP, simulator axes
+  double end_margin = 0;  // m: the base's reference keeps this clear of each end (room for the
+                          // servo's tracking error, so the measured length never reaches it)
+  Vec3 pilot_head = Vec3::Zero();  // m: pilot's head from the SRP, simulator axes
   ServoParams servo;
   ProfileParams profile;
-  double command_timeout = 0;  // s: the base settles when commands are older than this
+  double command_timeout = 0;        // s: the base settles when commands are older than this
+  double first_command_timeout = 0;  // s: engaged, it waits this long for a first command
 
   // Derived at validation: neutral length of each actuator.
   Lengths neutral{};

@@ -1,12 +1,23 @@
 // Motion-base I/O: the mode logic and safety of a six-actuator base, over any actuator driver.
 //
 // Modes: PARKED (at rest on the park lengths), ENGAGING (profile to neutral), ENGAGED (follows
-// commands through the base's own speed and acceleration limits), SETTLING (profile to neutral,
-// then to park), FAULT (the same settling, then parked until reset). A transition that finds
-// the base moving first brakes every actuator to rest (command acceleration limit, brake
-// jerk), then runs rest-to-rest profiles: no step in any actuator, ever.
-// Commands that stop (older than the geometry's command_timeout) or are non-finite fault the
-// base, which then settles on its own. Time comes in as dt; nothing here blocks.
+// commands, faded in over profile.engage_fade, through the base's own reference: speed,
+// acceleration and jerk limited, and kept where the brake stops inside the stroke, see
+// reference.hpp), SETTLING (brake to rest, profile to neutral, then to park), FAULT (the same
+// settling, then parked until reset). A transition that finds the base moving first brakes
+// every actuator to rest (command acceleration limit, brake jerk), then runs rest-to-rest
+// profiles: no step in any actuator, ever.
+//
+// ENGAGED holds neutral until a fresh command is there (one younger than command_timeout; the
+// age runs on through ENGAGING, so a command from a stream that stopped is never followed), then
+// follows. It faults the base, which then settles on its own, when: no fresh command came within
+// first_command_timeout of entering ENGAGED; following, no fresh command came for
+// command_timeout (counted from its arrival); a command is
+// non-finite, outside the stroke or flagged faulty by its sender; the driver reports a fault or
+// non-finite feedback. A step with an invalid dt (not finite, below kMinStep, above
+// command_timeout) moves nothing, writes nothing and faults the base. The setpoint written is
+// always finite and inside the stroke: the last clamp that guarantees it is counted (it never
+// acts unless something above is wrong). Time comes in as dt; nothing here blocks.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +27,7 @@
 #include "motioncue/platform/actuator_limiter.hpp"
 #include "motioncue/platform/kinematics.hpp"
 #include "motioncue/platform/profile.hpp"
+#include "motioncue/platform/reference.hpp"
 
 namespace motioncue::platform {
 
@@ -58,12 +70,25 @@ class SimulatedDriver final : public ActuatorDriver {
   DriverFeedback fb_;
 };
 
+// An actuator command as the base takes it.
+struct BaseCommand {
+  Lengths length{};        // m: the actuator block's limited lengths
+  double sample_time = 0;  // s: of the aircraft sample it derives from (a command not after the
+                           // previous one is stale: it does not feed the watchdog)
+  bool fault = false;      // its sender flags it invalid (a non-finite input held off)
+};
+
 struct BaseStatus {
   Mode mode = Mode::kParked;
   Lengths setpoint{};  // m: what was written to the driver
   DriverFeedback feedback;
   std::string fault;
   std::uint64_t faults = 0;
+  std::uint64_t clamps = 0;           // ticks in which the last clamp to the stroke acted
+  std::uint64_t brake_overrides = 0;  // actuator ticks in which the brake envelope overrode
+                                      // tracking (the base held itself off an end)
+  std::uint64_t invalid_steps = 0;    // steps refused for their dt
+  std::uint64_t stale_commands = 0;   // commands not after the previous one
 };
 
 class MotionBase {
@@ -76,10 +101,13 @@ class MotionBase {
   void emergency_stop();                  // settle now, from any moving mode
   bool reset_fault(std::string* why = nullptr);
 
-  // A new actuator command (the actuator block's limited lengths). Restarts the watchdog.
-  void command(const Lengths& lengths);
+  // A new actuator command. A fresh one (after the previous) restarts the watchdog.
+  void command(const BaseCommand& c);
 
-  // One servo tick.
+  // Shortest servo step accepted, s (the viability check runs the brake tick by tick).
+  static constexpr double kMinStep = 2.5e-4;
+
+  // One servo tick of dt seconds (constant for the guarantees of reference.hpp).
   const BaseStatus& step(double dt);
   const BaseStatus& status() const { return st_; }
   // The achieved pose: forward kinematics of the measured lengths, solved when asked (at most
@@ -91,6 +119,8 @@ class MotionBase {
   void run_profile(double dt);
   void fault(const std::string& why);
   void settle(Mode mode);
+  void watch_commands();
+  void follow(double dt);
 
   const Geometry& g_;
   ActuatorDriver& driver_;
@@ -98,14 +128,25 @@ class MotionBase {
   BaseStatus st_;
   Pose pose_;
   bool pose_current_ = false;
-  std::array<LengthTracker, kNumActuators> ref_{};  // the reference written to the driver
-  std::vector<Lengths> targets_;                    // profile segments still to run
-  bool braking_ = false;                            // bringing the reference to rest first
+  ReferenceLimits lim_;
+  std::array<RefState, kNumActuators> ref_{};  // the reference written to the driver
+  std::vector<Lengths> targets_;               // profile segments still to run
+  bool braking_ = false;                       // bringing the reference to rest first
+  bool planned_ = false;                       // the profile for targets_.front() is planned
   Profile profile_;
   double profile_t_ = 0;
-  Lengths cmd_{};
+  // The command followed, with its speed and acceleration estimated from the sample times.
+  BaseCommand cmd_;
+  Lengths cmd_v_{}, cmd_a_{};
   bool have_cmd_ = false;
-  double cmd_age_ = 0;
+  double cmd_age_ = 0;    // s: since the last fresh command arrived
+  double engaged_t_ = 0;  // s: since ENGAGED was entered (for the first command)
+  bool live_ = false;     // engaged and following (a fresh command came since)
+  double live_t_ = 0;     // s: since following began (the fade-in)
+  double now_ = 0;        // s: servo time
+  // The least delay seen from a command's sample time to its arrival (servo time minus sample
+  // time), relaxing upward: a command taken a tick late is extrapolated from its own time.
+  double latency_ = 0;
 };
 
 }  // namespace motioncue::platform

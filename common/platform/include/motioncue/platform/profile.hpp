@@ -21,7 +21,8 @@ class Profile {
 };
 
 // One tick of braking to rest within acceleration a_max and jerk j_max, along the time-optimal
-// switching curve a = -sign(v) sqrt(2 j |v|). Returns true once at rest (v = a = 0).
+// switching curve a = -sign(v) sqrt(2 j |v|). Returns true once at rest (v = a = 0). The state
+// is always what the positions written show (v and a are their differences over the tick).
 bool brake_step(double& x, double& v, double& a, double a_max, double j_max, double dt);
 
 }  // namespace motioncue::platform

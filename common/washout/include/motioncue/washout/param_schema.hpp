@@ -61,9 +61,22 @@ struct ParamIssue {
   std::string message;
 };
 
+// Attitude ceilings of a set (the project's choices; the paper gives none). The washout's own
+// attitude feeds T_S, which divides by cos(pitch): a set must keep it well away from 90 deg,
+// whatever the input, for the filter's math to mean anything (the base's soft limiting keeps
+// the real platform inside its reach of about 20 deg anyway).
+// - Tilt coordination alone (2b): |beta_L| <= f_limit / g * ||h||_1, where ||h||_1 is the L1
+//   norm of the low-pass K1 / (s^2 + K2 s + K1) (1 when critically damped or more,
+//   coth(pi zeta / (2 sqrt(1 - zeta^2))) below), and the rate limiter only slows it.
+// - Tilt plus the rotational high-pass's response to a sustained rate at its limit (2c):
+//   f_limit / g * ||h||_1 + P40 * w_limit / K3 (own axis; the T_S cross-coupling is left out).
+inline constexpr double kTiltCeilingDeg = 35.0;
+inline constexpr double kAttitudeCeilingDeg = 75.0;
+
 // Checks a whole set: every value finite and inside its bounds, and the relations between
 // parameters, including discrete stability of every filter at loop step dt (semi-implicit
-// Euler) over the whole band the adaptive P2, P3 may reach. Empty when the set is valid.
+// Euler) over the whole band the adaptive P2, P3 may reach, and the attitude ceilings above.
+// Empty when the set is valid.
 std::vector<ParamIssue> validate(const WashoutParams& p, double dt);
 
 }  // namespace motioncue::washout

@@ -60,11 +60,14 @@ class WashoutFilter {
   void set_pilot_head(const Vec3& r_p) { r_p_ = r_p; }
 
   // One pass. Returns false, and changes nothing, if an input or dt is not finite or dt <= 0.
+  // A pass whose state comes out non-finite (only parameters that validate() refuses can do
+  // that) resets the filter to neutral and counts it in resets(): the state never holds a NaN.
   bool step(const WashoutInput& in, double dt);
 
   const WashoutOutput& output() const { return out_; }
   const ChannelState& channel(Pair p) const { return ch_[static_cast<std::size_t>(p)]; }
   std::uint64_t rejected_steps() const { return rejected_; }
+  std::uint64_t resets() const { return resets_; }
 
   // Back to neutral at rest, P = P0.
   void reset();
@@ -73,6 +76,7 @@ class WashoutFilter {
   void step_channel(std::size_t c, const Vec3& f1, double dt);
   void adapt(std::size_t c, double dt);
   void form_outputs(double dt);
+  bool state_finite() const;
 
   WashoutParams params_;
   Vec3 r_p_;
@@ -80,6 +84,8 @@ class WashoutFilter {
   WashoutOutput out_;
   EulerTrig trig_{Vec3::Zero()};  // of out_.beta: formed at the end of a pass, used by the next
   std::uint64_t rejected_ = 0;
+  std::uint64_t resets_ = 0;
+  std::array<std::array<double, 4>, kNumPairs> return_rate_{};  // of P - P0 when G = 0, SI/s
 };
 
 }  // namespace motioncue::washout

@@ -38,11 +38,14 @@ std::string text_of(const std::array<char, N>& src) {
 void derive_header(msg::Header& h, const msg::Header& from, unsigned long long seq);
 
 washout::WashoutInput washout_input(const msg::AircraftMotion& m);
-void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected);
+// `fault`: the filter was reset for a non-finite state lately (not to be followed).
+void fill_pose(msg::PlatformPose& p, const washout::WashoutOutput& o, unsigned long long rejected,
+               unsigned long long resets, bool fault);
+// The pose as the actuator block takes it: a faulted pose is non-finite, so that it is held off.
 platform::Pose pose_of(const msg::PlatformPose& p);
 void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
                   unsigned long long hard_clips);
-platform::Lengths lengths_of(const msg::ActuatorCommand& c);
+platform::BaseCommand base_command_of(const msg::ActuatorCommand& c);
 // `pose`: the achieved pose (MotionBase::achieved_pose).
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose);
 

@@ -23,6 +23,7 @@ struct RecorderStats {
   double pose[6] = {0, 0, 0, 0, 0, 0};  // latest platform pose: m, rad
   double max_abs[6] = {0, 0, 0, 0, 0, 0};
   unsigned long long limited_commands = 0, hard_clips = 0, faults = 0;
+  unsigned long long setpoint_clips = 0;     // the platform's last clamp to the stroke
   unsigned long long commands_received = 0;  // by the platform
   int mode = 0;
   long long max_latency_ns = 0;

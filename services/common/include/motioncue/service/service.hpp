@@ -37,20 +37,23 @@ std::string own_dir();
 
 // The step of a service that runs on each sample: dt from the samples' own times, guarded.
 // The first sample steps the nominal dt; a sample not after the previous one is skipped
-// (nullopt: never step backwards); a gap (pause, lost samples) steps at most max_periods.
+// (nullopt: never step backwards); one less than min_periods after it is skipped too (a step of
+// 1e-9 s would make the derivatives the filter forms, such as the angular acceleration at the
+// pilot's head, absurd); a gap (pause, lost samples) steps at most max_periods.
 class StepGuard {
  public:
-  explicit StepGuard(double nominal_dt, double max_periods = 5)
-      : dt_(nominal_dt), max_(max_periods) {}
+  explicit StepGuard(double nominal_dt, double max_periods = 5, double min_periods = 0.25)
+      : dt_(nominal_dt), max_(max_periods), min_(min_periods) {}
   std::optional<double> dt(double sample_time);
   bool started() const { return started_; }
   unsigned long long clamped() const { return clamped_; }
   unsigned long long out_of_order() const { return out_of_order_; }
+  unsigned long long too_soon() const { return too_soon_; }
 
  private:
-  double dt_, max_, prev_ = 0;
+  double dt_, max_, min_, prev_ = 0;
   bool started_ = false;
-  unsigned long long clamped_ = 0, out_of_order_ = 0;
+  unsigned long long clamped_ = 0, out_of_order_ = 0, too_soon_ = 0;
 };
 
 // Printed once the service's DDS entities exist: tests and launchers wait for it.
