@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev                            # linear algebra, configuration
   libgtest-dev libgmock-dev googletest libbenchmark-dev    # tests and benchmarks
   clang-format tmux procps                                 # formatting, console tests, ps
+  libxml2-utils                                            # xmllint: the QoS XML is checked
 )
 
 missing=()

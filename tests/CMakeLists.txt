@@ -26,3 +26,7 @@ if(CLANG_FORMAT)
            COMMAND sh -c "git ls-files -co --exclude-standard '*.cpp' '*.hpp' | xargs ${CLANG_FORMAT} --dry-run --Werror"
            WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
 endif()
+
+# The QoS profiles are XML that any tool (and another DDS vendor's) must be able to read.
+find_program(XMLLINT xmllint REQUIRED)
+add_test(NAME qos_xml_well_formed COMMAND ${XMLLINT} --noout "${CMAKE_SOURCE_DIR}/configs/qos/motioncue.xml")

@@ -77,15 +77,24 @@
       </rtps>
     </participant>
 
-    <!-- Streams at loop rate, reliable (--streams reliable): every sample arrives, for
+    <!-- Streams at loop rate, reliable (streams: reliable): every sample arrives, for
          recordings that must be complete (analysis, the offline-equivalence test). A history of
          500 samples (1 s at 500 Hz) on both sides, so that a reader held off the processor for
          a while (a recorder on a busy computer) still loses nothing: 64 were seen to lose a
-         sample under two parallel test suites.
+         sample under two parallel test suites. Transient local: a reader that matches late (a
+         recorder whose discovery of a stage ended after the flight started) still gets the
+         samples of the last second.
          No DDS deadline on any stream: Fast DDS 2.9 re-arms an event-thread timer on every write
          and every receipt under it, a thread wakeup per sample. Each reader keeps the streams'
          deadline itself (bus::StreamWatch, 20 ms: four 500 Hz periods), and the platform's own
-         command watchdog settles the base when commands stop. -->
+         command watchdog settles the base when commands stop.
+         No data sharing on any stream, writer or reader: a data-sharing write takes an
+         interprocess lock of each reader on the computer, and waits a second (then throws)
+         when that reader was killed holding it, so one dead recorder or console would stall
+         every stage it reads. Over the network stack a dead reader costs nothing. Measured
+         against data sharing with motioncue-bench, interleaved: p50 215 to 237 us against 212
+         to 214, p99 622 to 795 us against 576 to 681, CPU within the noise. (The SHM transport,
+         transport: shm, takes such locks too: the default UDP loopback is the safe one.) -->
     <data_writer profile_name="stream">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos></topic>
       <!-- A datagram lost on the wire is repaired within a heartbeat (20 ms), long before the
@@ -96,7 +105,8 @@
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="stream">
@@ -106,7 +116,8 @@
       </times>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <!-- The newest sample only: the platform's servo loop wants the latest command. -->
@@ -115,10 +126,11 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
-    <!-- The same streams best effort (the default, --streams best-effort): the real-time
+    <!-- The same streams best effort (the default, streams: best-effort): the real-time
          path, lowest latency and CPU. A lost sample is stepped over by the washout's dt guard;
          the platform wants only the newest command anyway. -->
     <data_writer profile_name="stream_be">
@@ -126,6 +138,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="stream_be">
@@ -133,6 +146,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
     <data_reader profile_name="stream_latest_be">
@@ -140,35 +154,9 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
-
-    <!-- The streams' writers without data sharing, for a writer that must never wait on a
-         reader: the platform's servo loop writes its state through these. A data-sharing
-         write takes an interprocess lock of each local reader, and waits up to a second (then
-         throws) when a reader was killed holding it; over the network stack a dead reader
-         costs nothing. (The SHM transport takes such locks too: the default UDP loopback
-         is the safe one.) -->
-    <data_writer profile_name="stream_unshared">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>500</depth></historyQos></topic>
-      <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
-      </times>
-      <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
-    <data_writer profile_name="stream_unshared_be">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <data_sharing><kind>OFF</kind></data_sharing>
-      </qos>
-    </data_writer>
 
     <!-- State a late joiner needs: both sides must ask for reliable and transient local. -->
     <data_writer profile_name="state">

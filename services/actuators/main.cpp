@@ -21,12 +21,10 @@ int run(cli::Args& args) {
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
   platform::ActuatorTransform transform(geometry);
 
+  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(
       part, bus::topic::kActuatorCommand, part.stream_profile());
-  // Before the reader: its receiving thread inherits the priority (the DDS threads of the
-  // participant keep theirs).
-  if (args.has("--realtime")) service::raise_loop_priority(kName);
 
   // Each pose, on the thread that receives it. Declared after all it uses, so it stops first.
   msg::ActuatorCommand cmd;
@@ -63,7 +61,7 @@ int main(int argc, char** argv) {
       [](cli::Args& a) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry",
                  service::config_dir() + "/platform/default.yaml")
-            .flag("--realtime", "run the loop thread SCHED_FIFO (root)")
+            .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
             .option("--rate", "HZ", "nominal pose rate (guards dt)", "500");
       },
       run);

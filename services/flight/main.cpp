@@ -55,6 +55,7 @@ int run(cli::Args& args) {
   if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
   const long wait_for = args.get_int("--wait-subscribers", 0, 64);
 
+  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(
       part, bus::topic::kAircraftMotion, part.stream_profile());
@@ -64,6 +65,7 @@ int run(cli::Args& args) {
       part, bus::topic::kFlightCommand, "command", /*listen=*/true);
   service::announce_ready(kName);
 
+  service::raise_loop_priority(args, kName, service::kFlightPriority);
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
   while (motion_out.matched() < wait_for && !bus::stop_requested()) {
     if (bus::monotonic_ns() > give_up)
@@ -78,6 +80,7 @@ int run(cli::Args& args) {
   msg::FlightPhase phase;
   phase.scenario(sc.name);
   unsigned long long late = 0;
+  std::int64_t longest_late_ns = 0, longest_write_ns = 0;  // the worst hold-ups, and where
   const bool repeat = args.has("--repeat");
   double t_offset = 0;
   offline::FlightFreeze freeze(fade);
@@ -111,6 +114,7 @@ int run(cli::Args& args) {
       case msg::FlightCommandKind::SCENARIO:
         if (next || loading.valid()) return answer(c.id(), false, "a scenario change is under way");
         loading = std::async(std::launch::async, [path = scenario_path(c.scenario()), rate] {
+          service::normal_priority();  // off the loop: not at the loop's class it inherited
           return config::load_flight_scenario(path, rate);
         });
         loading_id = c.id();
@@ -159,6 +163,7 @@ int run(cli::Args& args) {
     const offline::InfoSample& info = sc.flight.info[k];
     const std::int64_t now = bus::monotonic_ns();
     if (now > deadline + period_ns / 2) ++late;
+    longest_late_ns = std::max(longest_late_ns, now - deadline);
     // Held up (a write waited on a reader that died): go on from now rather than in a burst.
     if (now > deadline + 5 * period_ns) deadline = now;
     m.header().seq(m.header().seq() + 1);
@@ -174,6 +179,7 @@ int run(cli::Args& args) {
     m.airspeed_mps(info.airspeed);
     m.altitude_m(info.altitude);
     motion_out.write(m);
+    longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - now);
     if (first || acked || s.on_ground != phase.on_ground() || s.touchdown != phase.touchdown() ||
         s.turbulence != phase.turbulence_level()) {
       phase.header() = m.header();
@@ -181,7 +187,9 @@ int run(cli::Args& args) {
       phase.touchdown(s.touchdown);
       phase.turbulence_level(s.turbulence);
       phase.frozen(freeze.frozen());
+      const std::int64_t before = bus::monotonic_ns();
       phase_out.write(phase);
+      longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - before);
       first = false;
     }
     if (freeze.track_runs())
@@ -192,8 +200,11 @@ int run(cli::Args& args) {
   }
   motion_out.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
   phase_out.wait_for_acks(std::chrono::milliseconds(200));
-  std::printf("%s: published %llu samples, %llu late by more than half a period\n", kName,
-              static_cast<unsigned long long>(m.header().seq()), late);
+  std::printf(
+      "%s: published %llu samples, %llu late by more than half a period, longest late %.1f ms, "
+      "longest write %.1f ms\n",
+      kName, static_cast<unsigned long long>(m.header().seq()), late,
+      static_cast<double>(longest_late_ns) / 1e6, static_cast<double>(longest_write_ns) / 1e6);
   return 0;
 }
 
@@ -211,6 +222,9 @@ int main(int argc, char** argv) {
             .option("--dump-track", "FILE.csv",
                     "also write the scenario's input track (offline runner format)")
             .flag("--repeat", "start the scenario again at its end, time running on")
+            .flag("--realtime",
+                  "SCHED_FIFO (its loop above the DDS threads) and locked memory (root or "
+                  "RLIMIT_RTPRIO)")
             .option("--freeze-fade", "S",
                     "how long the cues take to fade to rest on a freeze, and back on resume", "1");
       },

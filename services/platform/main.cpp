@@ -54,9 +54,10 @@ int run(cli::Args& args) {
   service::Handoff<Arrived> cmd_box(1);
   service::Handoff<msg::MotionCommand> motion_box(16);
 
+  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
-      part, bus::topic::kPlatformState, part.unshared_stream_profile());
+      part, bus::topic::kPlatformState, part.stream_profile());
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
       part, bus::topic::kActuatorCommand, part.stream_profile(true),
       [&](const msg::ActuatorCommand& c) {
@@ -65,8 +66,8 @@ int run(cli::Args& args) {
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command",
       [&](const msg::MotionCommand& c) { motion_box.put(c); });
-  // After the DDS threads exist: they inherit the creator's class, only this loop is raised.
-  if (args.has("--realtime")) service::raise_loop_priority(kName);
+  // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
+  service::raise_loop_priority(args, kName, service::kServoPriority);
   if (args.has("--engage")) base.engage();
   service::announce_ready(kName);
 
@@ -170,7 +171,9 @@ int main(int argc, char** argv) {
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
-            .flag("--realtime", "run the servo loop SCHED_FIFO (root)");
+            .flag("--realtime",
+                  "SCHED_FIFO (servo loop above the DDS threads) and locked memory (root or "
+                  "RLIMIT_RTPRIO)");
       },
       run);
 }

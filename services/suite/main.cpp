@@ -39,9 +39,22 @@ int run(cli::Args& args) {
       "--domain", args.get("--domain"), "--transport", args.get("--transport"),
       "--qos",    args.get("--qos"),    "--streams",   args.get("--streams")};
   std::vector<std::unique_ptr<service::Child>> procs;
+  // The loop services real-time when this process may give it (root or RLIMIT_RTPRIO): on a
+  // busy computer they keep their deadlines only so.
+  const bool realtime = !args.has("--no-realtime") && service::realtime_permitted();
+  if (args.has("--no-realtime"))
+    std::printf("%s: --no-realtime: the loop services run at normal priority\n", kName);
+  else if (!realtime)
+    std::printf(
+        "%s: not permitted to run real-time (needs root or RLIMIT_RTPRIO): the loop services run "
+        "at normal priority, and on a busy computer the base may fault when commands stop\n",
+        kName);
   auto start = [&](const std::string& svc, std::vector<std::string> extra) -> service::Child& {
     std::vector<std::string> argv{bin + "/motioncue-" + svc};
     argv.insert(argv.end(), common.begin(), common.end());
+    const bool loop =
+        svc == "flight" || svc == "washout" || svc == "actuators" || svc == "platform";
+    if (realtime && loop) argv.push_back("--realtime");
     argv.insert(argv.end(), extra.begin(), extra.end());
     procs.push_back(std::make_unique<service::Child>(argv, out + "/" + svc + ".log"));
     service::Child& c = *procs.back();
@@ -62,6 +75,13 @@ int run(cli::Args& args) {
   start("platform", {"--engage", "--geometry", args.get("--geometry")});
   start("actuators", {"--geometry", args.get("--geometry")});
   start("washout", {"--params", args.get("--params"), "--geometry", args.get("--geometry")});
+  // "Ready" means a service's entities exist, not that discovery has matched them: the
+  // recording starts complete once every stage's stream is matched here.
+  const std::int64_t match_by = bus::monotonic_ns() + 20'000'000'000;
+  while (!rec.chain_matched() && bus::monotonic_ns() < match_by && !bus::stop_requested())
+    rec.wait(std::chrono::milliseconds(10));
+  if (!rec.chain_matched())
+    std::printf("%s: the recorder did not match every stage within 20 s\n", kName);
   service::Child& flight =
       start("flight", {"--scenario", args.get("--scenario"), "--wait-subscribers", "2"});
 
@@ -173,7 +193,9 @@ int main(int argc, char** argv) {
                 "--pilot", "NAME",
                 "pilot profile (configs/pilots/NAME.yaml): set and schedule; instead of --params")
             .option("--out", "DIR", "recording and logs", "out/suite")
-            .option("--bin-dir", "DIR", "where the services are (default: next to this program)");
+            .option("--bin-dir", "DIR", "where the services are (default: next to this program)")
+            .flag("--no-realtime",
+                  "run the loop services at normal priority even where real-time is permitted");
       },
       run);
 }

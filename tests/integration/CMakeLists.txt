@@ -15,3 +15,9 @@ gtest_discover_tests(test_supervisory DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30
 add_executable(test_bus test_bus.cpp)
 target_link_libraries(test_bus PRIVATE motioncue_dds motioncue_test_support motioncue_warnings)
 gtest_discover_tests(test_bus DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+
+add_executable(test_realtime test_realtime.cpp)
+target_link_libraries(test_realtime PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_realtime motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-record)
+gtest_discover_tests(test_realtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

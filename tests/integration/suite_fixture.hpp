@@ -42,6 +42,12 @@ class Suite {
     procs_.push_back(std::make_unique<Child>(argv, log));
     return *procs_.back();
   }
+  // Any other program (a CPU hog, say), stopped with the rest.
+  Child& start_program(std::vector<std::string> argv, const std::string& name) {
+    const std::string log = dir_ + "/" + name + "_" + std::to_string(++started_) + ".log";
+    procs_.push_back(std::make_unique<Child>(std::move(argv), log));
+    return *procs_.back();
+  }
   // Starts and waits for the service's ready line.
   Child& start_ready(const std::string& service, std::vector<std::string> args) {
     Child& c = start(service, std::move(args));

@@ -188,6 +188,11 @@ std::size_t Recorder::poll() {
   return n;
 }
 
+bool Recorder::chain_matched() const {
+  const Impl& r = *impl_;
+  return r.pose.matched() > 0 && r.command.matched() > 0 && r.state.matched() > 0;
+}
+
 void Recorder::close() {
   Impl& r = *impl_;
   for (auto* w :

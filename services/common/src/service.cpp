@@ -1,11 +1,16 @@
 #include "motioncue/service/service.hpp"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <iostream>
 
 #include "motioncue/config/config_error.hpp"
@@ -63,14 +68,66 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
   }
 }
 
-void raise_loop_priority(const std::string& name, int priority) {
+bool realtime_permitted() {
+  if (::geteuid() == 0) return true;
+  rlimit rl{};
+  return ::getrlimit(RLIMIT_RTPRIO, &rl) == 0 && rl.rlim_cur > 0;
+}
+
+namespace {
+
+// Touches a good deal of stack so that its pages are resident before the loop needs them.
+void prefault_stack() {
+  constexpr std::size_t kBytes = 256 * 1024;
+  unsigned char buf[kBytes];
+  volatile unsigned char* p = buf;  // volatile stores: not optimised away
+  for (std::size_t i = 0; i < kBytes; i += 4096) p[i] = 0;
+}
+
+bool set_fifo(const std::string& name, int priority) {
   sched_param sp{};
   sp.sched_priority = priority;
-  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+  if (rc != 0)
     std::fprintf(stderr,
-                 "%s: --realtime: cannot use SCHED_FIFO (needs root or CAP_SYS_NICE); "
-                 "running at normal priority\n",
-                 name.c_str());
+                 "%s: --realtime: cannot use SCHED_FIFO %d (%s; needs root, CAP_SYS_NICE or "
+                 "RLIMIT_RTPRIO): running at normal priority\n",
+                 name.c_str(), priority, std::strerror(rc));
+  return rc == 0;
+}
+
+}  // namespace
+
+bool enter_realtime(const cli::Args& args, const std::string& name) {
+  if (!args.has("--realtime")) return false;
+  const bool locked = ::mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  if (!locked)
+    std::fprintf(stderr, "%s: --realtime: cannot lock memory (%s): pages may fault in later\n",
+                 name.c_str(), std::strerror(errno));
+  ::mallopt(M_TRIM_THRESHOLD, -1);  // freed memory stays with the process, locked
+  ::mallopt(M_MMAP_MAX, 0);         // no allocation gets pages of its own to give back
+  prefault_stack();
+  const bool fifo = set_fifo(name, kDdsPriority);
+  std::printf("%s: realtime: SCHED_FIFO %s, memory %s\n", name.c_str(),
+              fifo ? std::to_string(kDdsPriority).c_str() : "refused",
+              locked ? "locked" : "not locked");
+  std::fflush(stdout);
+  return fifo;
+}
+
+void normal_priority() {
+  sched_param sp{};
+  sp.sched_priority = 0;
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
+}
+
+void raise_loop_priority(const cli::Args& args, const std::string& name, int priority) {
+  if (!args.has("--realtime")) return;
+  prefault_stack();
+  if (set_fifo(name, priority)) {
+    std::printf("%s: realtime: loop thread at SCHED_FIFO %d\n", name.c_str(), priority);
+    std::fflush(stdout);
+  }
 }
 
 double nominal_step(const cli::Args& args) {

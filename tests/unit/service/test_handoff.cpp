@@ -63,5 +63,24 @@ TEST(Handoff, TheLoopSideNeverWaitsForTheOtherSide) {
   EXPECT_EQ(got[1].v, 6);
 }
 
+// The other direction: a real-time thread hands values out (the washout's effective set) and
+// must not wait either while the other side holds the lock.
+TEST(Handoff, TryPutNeverWaitsAndAddsWhenTheLockIsFree) {
+  Held::inside = false;
+  Held::release = false;
+  Handoff<Held> h(4);
+  std::thread holder([&] { h.put(Held(-1)); });  // holds the lock until released
+  while (!Held::inside) std::this_thread::yield();
+  EXPECT_FALSE(h.try_put(Held(4)));  // returns at once, having added nothing
+  Held::release = true;
+  holder.join();
+  EXPECT_TRUE(h.try_put(Held(5)));  // the lock is free again
+  std::vector<Held> got;
+  ASSERT_TRUE(h.try_take_all(got));
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].v, -1);
+  EXPECT_EQ(got[1].v, 5);
+}
+
 }  // namespace
 }  // namespace motioncue::service

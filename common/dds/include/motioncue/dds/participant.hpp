@@ -67,14 +67,10 @@ class Participant {
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name);
   // The QoS profile of the loop-rate streams, as chosen for the whole deployment: "stream"
-  // (reliable) or "stream_be"; `latest` for a reader that wants only the newest sample.
+  // (reliable) or "stream_be"; `latest` for a reader that wants only the newest sample. No
+  // stream uses data sharing, so no writer ever waits on a reader's lock (see the XML).
   std::string stream_profile(bool latest = false) const {
     return std::string(latest ? "stream_latest" : "stream") + (reliable_ ? "" : "_be");
-  }
-  // The same streams' writer profile without data sharing: for a writer that must never wait
-  // on a reader (the platform's servo loop; see the XML).
-  std::string unshared_stream_profile() const {
-    return std::string("stream_unshared") + (reliable_ ? "" : "_be");
   }
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }

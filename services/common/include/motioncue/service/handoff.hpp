@@ -19,11 +19,15 @@ class Handoff {
   // The DDS side (may wait briefly for the lock): adds v; beyond capacity the oldest goes.
   void put(const T& v) {
     std::lock_guard<std::mutex> lk(m_);
-    buf_[(head_ + size_) % buf_.size()] = v;
-    if (size_ < buf_.size())
-      ++size_;
-    else
-      head_ = (head_ + 1) % buf_.size();
+    push(v);
+  }
+  // A real-time side's put, never blocking: adds v if the lock is free now; false (nothing
+  // added) when the other side holds it, so the caller tries again on its next cycle.
+  bool try_put(const T& v) {
+    std::unique_lock<std::mutex> lk(m_, std::try_to_lock);
+    if (!lk.owns_lock()) return false;
+    push(v);
+    return true;
   }
   // The loop's side, never blocking: moves everything there into `out` (oldest first), if the
   // lock is free now. False when nothing was taken.
@@ -45,6 +49,13 @@ class Handoff {
   }
 
  private:
+  void push(const T& v) {
+    buf_[(head_ + size_) % buf_.size()] = v;  // assignment reuses what the slot holds
+    if (size_ < buf_.size())
+      ++size_;
+    else
+      head_ = (head_ + 1) % buf_.size();
+  }
   std::mutex m_;
   std::vector<T> buf_;
   std::size_t head_ = 0, size_ = 0;

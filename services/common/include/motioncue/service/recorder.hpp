@@ -39,6 +39,9 @@ class Recorder {
   // (aircraft motion, pose, actuator command) were written: the platform's state flows on its
   // own and does not count as activity.
   std::size_t poll();
+  // Whether each of the chain's streams (pose, actuator command, platform state) has a writer
+  // matched: started after this, the flight's samples are recorded through every stage.
+  bool chain_matched() const;
   // Blocks up to `timeout` for any stream sample.
   bool wait(std::chrono::nanoseconds timeout);
   void close();  // flushes; throws on a write error

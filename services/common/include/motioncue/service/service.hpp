@@ -23,11 +23,32 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                  const std::function<void(cli::Args&)>& declare,
                  const std::function<int(cli::Args&)>& run);
 
-// SCHED_FIFO for the calling (loop) thread, after the participant exists: Fast DDS threads
-// inherit the creator's class, so only the loop thread is raised, and the receiving threads of
-// readers created after it (those that process their samples on it). Warns and goes on
-// without.
-void raise_loop_priority(const std::string& name, int priority = 80);
+// --realtime, SCHED_FIFO priorities (documented in the README). Every Fast DDS thread of a
+// real-time service runs at kDdsPriority: with no data sharing, samples arrive on the
+// participant's UDP receive threads (and the washout and the actuators step their blocks
+// there), and Fast DDS 2.9 has no per-thread scheduling settings, so its threads take the class
+// of the thread that creates the participant. Loops of their own run above them; the servo
+// loop, the safety loop, above everything.
+inline constexpr int kDdsPriority = 45;
+inline constexpr int kFlightPriority = 55;
+inline constexpr int kServoPriority = 60;
+
+// Whether this process may use SCHED_FIFO (root, CAP_SYS_NICE, or RLIMIT_RTPRIO above zero).
+bool realtime_permitted();
+
+// Before the participant, when --realtime is given: locks the memory (every page now and later
+// resident; malloc keeps what it frees, so the loop never faults a page in), pre-faults the
+// calling thread's stack, and puts it at SCHED_FIFO kDdsPriority so that every thread the
+// participant creates inherits it. Says what it did, or why it could not (then goes on at
+// normal priority). Returns whether SCHED_FIFO took.
+bool enter_realtime(const cli::Args& args, const std::string& name);
+
+// The calling loop thread's own SCHED_FIFO priority (with --realtime), its stack pre-faulted.
+void raise_loop_priority(const cli::Args& args, const std::string& name, int priority);
+
+// The calling thread back to normal scheduling: for work started from a real-time thread (which
+// inherits its class) that is not real-time, such as loading a file.
+void normal_priority();
 
 // The nominal loop step from --rate (HZ, > 0), s.
 double nominal_step(const cli::Args& args);

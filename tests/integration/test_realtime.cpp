@@ -1,0 +1,156 @@
+// The real-time chain under load and faults (multi-process, loopback, one domain per test):
+// with the loop services at --realtime, two CPU hogs do not fault the base, and readers killed
+// with -9 at random moments never hold the chain up. Both need SCHED_FIFO: they say so and skip
+// where the process may not use it (CI runs as root and runs them).
+#include <gtest/gtest.h>
+
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "PlatformPubSubTypes.h"
+#include "config_files.hpp"
+#include "motioncue/service/convert.hpp"
+#include "motioncue/service/service.hpp"
+#include "suite_fixture.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
+
+// Every platform state as it arrives (on the reader's thread), summarised.
+class PlatformWatch {
+ public:
+  explicit PlatformWatch(int domain)
+      : part_([&] {
+          bus::ParticipantOptions o;
+          o.domain = domain;
+          o.qos_file = kConfigs + "/qos/motioncue.xml";
+          o.name = "test-platform-watch";
+          return o;
+        }()),
+        state_(part_, bus::topic::kPlatformState, part_.stream_profile(),
+               [this](const msg::PlatformState& s) { note(s); }) {}
+  ~PlatformWatch() { state_.stop(); }
+
+  // Waits until the base is engaged and has taken `commands` commands.
+  bool wait_following(unsigned long long commands, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      {
+        std::lock_guard<std::mutex> lk(m_);
+        if (mode_ == 2 && received_ >= commands) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  // Forgets the summary so far (before the measurement starts).
+  void restart() {
+    std::lock_guard<std::mutex> lk(m_);
+    left_engaged_ = 0;
+    max_gap_ticks_ = 0;
+    last_taken_tick_ = 0;
+    faults_at_start_ = faults_;
+    states_ = 0;
+  }
+  struct Summary {
+    unsigned long long states, left_engaged, new_faults, clips, max_gap_ticks;
+    std::string fault;
+  };
+  Summary summary() {
+    std::lock_guard<std::mutex> lk(m_);
+    return {states_, left_engaged_, faults_ - faults_at_start_, clips_, max_gap_ticks_, fault_};
+  }
+
+ private:
+  void note(const msg::PlatformState& s) {
+    std::lock_guard<std::mutex> lk(m_);
+    ++states_;
+    mode_ = s.mode();
+    received_ = s.commands_received();
+    faults_ = s.faults();
+    clips_ = s.setpoint_clips();
+    fault_ = service::text_of(s.fault());
+    if (s.mode() != 2) ++left_engaged_;
+    // The longest run of servo ticks between states that carry commands: states come every 4
+    // ticks (250 Hz) with two 500 Hz commands each, so 4 is the rule.
+    if (s.taken_count() > 0) {
+      if (last_taken_tick_ != 0)
+        max_gap_ticks_ = std::max<unsigned long long>(max_gap_ticks_, s.tick() - last_taken_tick_);
+      last_taken_tick_ = s.tick();
+    }
+  }
+  bus::Participant part_;
+  std::mutex m_;
+  int mode_ = -1;
+  unsigned long long received_ = 0, faults_ = 0, faults_at_start_ = 0, clips_ = 0;
+  unsigned long long states_ = 0, left_engaged_ = 0, max_gap_ticks_ = 0, last_taken_tick_ = 0;
+  std::string fault_;
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+};
+
+// The loop services at --realtime on a periodic scenario flown again and again.
+void start_realtime_chain(Suite& s) {
+  s.start_ready("platform", {"--engage", "--realtime"});
+  s.start_ready("actuators", {"--realtime"});
+  s.start_ready("washout", {"--params", washout_config("AW4G"), "--realtime"});
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat", "--realtime"});
+}
+
+#define REQUIRE_REALTIME()                                                              \
+  if (!service::realtime_permitted())                                                   \
+  GTEST_SKIP() << "needs SCHED_FIFO (root or RLIMIT_RTPRIO): the loop services cannot " \
+                  "run real-time here"
+
+// Issue 10's load: two CPU hogs at normal priority on the 2-core machine while the suite runs
+// at --realtime. The base stays engaged, with no fault, no clip and commands arriving steadily.
+TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
+  REQUIRE_REALTIME();
+  Suite s(41, "hogs");
+  PlatformWatch watch(41);
+  start_realtime_chain(s);
+  ASSERT_TRUE(watch.wait_following(500, std::chrono::seconds(40))) << "the chain never ran";
+  for (int i = 0; i < 2; ++i) s.start_program({"/bin/sh", "-c", "while :; do :; done"}, "hog");
+  watch.restart();
+  std::this_thread::sleep_for(std::chrono::seconds(20));
+  const auto sum = watch.summary();
+  std::printf("two hogs, 20 s: %llu states, longest gap between commands %llu ticks\n", sum.states,
+              sum.max_gap_ticks);
+  EXPECT_GT(sum.states, 4000u);  // 250 Hz: the state stream itself kept up
+  EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
+  EXPECT_EQ(sum.left_engaged, 0u);
+  EXPECT_EQ(sum.clips, 0u);
+  // At most two 500 Hz periods without a command: one 4-tick state interval with none.
+  EXPECT_LE(sum.max_gap_ticks, 8u);
+}
+
+// Readers of every stream (recorders) killed with -9 at random moments, and started again: no
+// stage waits on a dead reader (no stream uses data sharing, whose interprocess lock a reader
+// killed holding it would keep for a second), so the base never notices.
+TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
+  REQUIRE_REALTIME();
+  Suite s(42, "killreaders");
+  PlatformWatch watch(42);
+  start_realtime_chain(s);
+  ASSERT_TRUE(watch.wait_following(500, std::chrono::seconds(40))) << "the chain never ran";
+  watch.restart();
+  std::mt19937 rng(42);
+  for (int round = 0; round < 8; ++round) {
+    Child& r = s.start("record", {"--out", s.dir() + "/rec" + std::to_string(round)});
+    ASSERT_TRUE(r.wait_for("motioncue-record: ready", std::chrono::seconds(20))) << r.output();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300 + rng() % 1000));
+    r.kill9();
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // past the dead readers' lease
+  const auto sum = watch.summary();
+  std::printf("8 readers killed: %llu states, longest gap between commands %llu ticks\n",
+              sum.states, sum.max_gap_ticks);
+  EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
+  EXPECT_EQ(sum.left_engaged, 0u);
+  EXPECT_LE(sum.max_gap_ticks, 8u);
+}
+
+}  // namespace
+}  // namespace motioncue::test
