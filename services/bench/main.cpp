@@ -82,6 +82,8 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
       throw std::runtime_error(std::string(svc) + " did not start: " + procs.back()->output());
   }
 
+  // The bench is the flight model here: real-time like it, when asked.
+  service::enter_realtime(args, kName);
   bus::ParticipantOptions po;
   po.domain = domain;
   po.transport = bus::parse_transport(transport);
@@ -105,6 +107,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   }
 
+  // Load: CPU hogs at normal priority for the measurement, stopped with it.
+  std::vector<std::unique_ptr<service::Child>> hogs;
+  for (long h = 0; h < args.get_int("--hogs", 0, 16); ++h)
+    hogs.push_back(std::make_unique<service::Child>(
+        std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"}, "/dev/null"));
+  service::raise_loop_priority(args, kName, service::kFlightPriority);
   const offline::Track track = offline::make_scenario("uncoordinated-roll", rate);
   const auto period = static_cast<std::int64_t>(1e9 / rate);
   const auto n = static_cast<std::size_t>(seconds * rate);
@@ -169,7 +177,8 @@ int main(int argc, char** argv) {
         a.option("--seconds", "S", "how long to measure per transport", "20")
             .option("--rate", "HZ", "aircraft sample rate", "500")
             .option("--transports", "udp|shm|both", "which transports to measure", "both")
-            .flag("--realtime", "run the services' loop threads SCHED_FIFO (root)");
+            .flag("--realtime", "the services and the bench's own loop real-time (root)")
+            .option("--hogs", "N", "CPU hogs (normal priority) running while it measures", "0");
       },
       run);
 }

@@ -1,6 +1,11 @@
 #include "motioncue/dds/participant.hpp"
 
+#include <arpa/inet.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <sstream>
 
 namespace motioncue::bus {
 
@@ -13,6 +18,60 @@ Transport parse_transport(const std::string& s) {
   throw std::runtime_error("transport '" + s + "' is not udp, shm or lan");
 }
 
+namespace {
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  if (out.empty()) throw std::runtime_error("an empty list");
+  return out;
+}
+
+void check_ipv4(const std::string& a) {
+  in_addr ignored{};
+  if (::inet_pton(AF_INET, a.c_str(), &ignored) != 1)
+    throw std::runtime_error("'" + a + "' is not an IPv4 address");
+}
+
+eprosima::fastrtps::rtps::Locator_t udp_locator(const std::string& host, int port) {
+  eprosima::fastrtps::rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(l, host);
+  l.port = static_cast<uint32_t>(port);
+  return l;
+}
+
+}  // namespace
+
+std::vector<Endpoint> parse_servers(const std::string& list) {
+  std::vector<Endpoint> out;
+  for (const std::string& item : split(list)) {
+    const auto colon = item.rfind(':');
+    if (colon == std::string::npos) throw std::runtime_error("'" + item + "' is not HOST:PORT");
+    Endpoint e{item.substr(0, colon), 0};
+    check_ipv4(e.host);
+    try {
+      std::size_t used = 0;
+      e.port = std::stoi(item.substr(colon + 1), &used);
+      if (used != item.size() - colon - 1) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw std::runtime_error("'" + item + "': the port is not a number");
+    }
+    if (e.port < 1 || e.port > 65535)
+      throw std::runtime_error("'" + item + "': the port is not in 1..65535");
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::vector<std::string> parse_peers(const std::string& list) {
+  std::vector<std::string> out = split(list);
+  for (const std::string& a : out) check_ipv4(a);
+  return out;
+}
+
 Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_streams) {
   if (o.domain < 0 || o.domain > 101)
     throw std::runtime_error("domain " + std::to_string(o.domain) + " is not in 0..101");
@@ -22,7 +81,26 @@ Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_str
   const char* profile = o.transport == Transport::kUdpLoopback   ? "loopback_udp"
                         : o.transport == Transport::kShmLoopback ? "loopback_shm"
                                                                  : "lan";
-  p_ = factory->create_participant_with_profile(o.domain, profile);
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(std::string("no participant profile ") + profile + " in " +
+                             o.qos_file);
+  auto& builtin = qos.wire_protocol().builtin;
+  if (!o.discovery_servers.empty()) {
+    // List position k is the server started with -i k (its well-known GUID prefix).
+    std::string list;
+    for (const Endpoint& e : o.discovery_servers)
+      list += (list.empty() ? "" : ";") + e.host + ":" + std::to_string(e.port);
+    eprosima::fastdds::rtps::RemoteServerList_t servers;
+    if (!eprosima::fastdds::rtps::load_environment_server_info(list, servers))
+      throw std::runtime_error("cannot use the discovery servers " + list);
+    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers = servers;
+  }
+  for (const std::string& peer : o.peers)  // port 0: every participant's well-known ports
+    builtin.initialPeersList.push_back(udp_locator(peer, 0));
+  qos.name(o.name);
+  p_ = factory->create_participant(o.domain, qos);
   if (p_ == nullptr)
     throw std::runtime_error(std::string("cannot create a participant with profile ") + profile);
   publisher_ = p_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);

@@ -36,6 +36,19 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   } catch (const std::runtime_error& e) {
     throw cli::UsageError(std::string("--transport: ") + e.what());
   }
+  try {
+    if (args.has("--discovery-server"))
+      o.discovery_servers = bus::parse_servers(args.get("--discovery-server"));
+  } catch (const std::runtime_error& e) {
+    throw cli::UsageError(std::string("--discovery-server: ") + e.what());
+  }
+  try {
+    if (args.has("--peers")) o.peers = bus::parse_peers(args.get("--peers"));
+  } catch (const std::runtime_error& e) {
+    throw cli::UsageError(std::string("--peers: ") + e.what());
+  }
+  if ((!o.discovery_servers.empty() || !o.peers.empty()) && o.transport != bus::Transport::kLan)
+    throw cli::UsageError("--discovery-server and --peers are for --transport lan");
   return o;
 }
 
@@ -53,7 +66,12 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
         .option("--streams", "best-effort|reliable",
                 "loop-rate streams: best effort (real time) or reliable (complete recordings); "
                 "the same on every process",
-                "best-effort");
+                "best-effort")
+        .option("--discovery-server", "HOST:PORT[,HOST:PORT...]",
+                "discover through these Fast DDS discovery servers (no multicast needed; the k-th "
+                "is fast-discovery-server -i k)")
+        .option("--peers", "ADDR[,ADDR...]",
+                "announce to these computers by unicast as well (no multicast needed)");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));
@@ -106,6 +124,14 @@ bool enter_realtime(const cli::Args& args, const std::string& name) {
                  name.c_str(), std::strerror(errno));
   ::mallopt(M_TRIM_THRESHOLD, -1);  // freed memory stays with the process, locked
   ::mallopt(M_MMAP_MAX, 0);         // no allocation gets pages of its own to give back
+  // Threads created from now on (Fast DDS's) get 2 MB stacks, not the 8 MB default: locked,
+  // every stack is resident whole (8 MB stacks made each service 73 MB resident).
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) == 0) {
+    pthread_attr_setstacksize(&attr, 2 * 1024 * 1024);
+    pthread_setattr_default_np(&attr);
+    pthread_attr_destroy(&attr);
+  }
   prefault_stack();
   const bool fifo = set_fifo(name, kDdsPriority);
   std::printf("%s: realtime: SCHED_FIFO %s, memory %s\n", name.c_str(),

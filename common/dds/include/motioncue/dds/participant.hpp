@@ -23,6 +23,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "motioncue/dds/runtime.hpp"
 #include "motioncue/dds/stream_watch.hpp"
@@ -49,9 +50,25 @@ inline constexpr const char* kSupervisorStatus = "motioncue/supervisor_status";
 enum class Transport { kUdpLoopback, kShmLoopback, kLan };
 Transport parse_transport(const std::string& s);  // "udp", "shm", "lan"; throws otherwise
 
+// A discovery server to connect to: the one started as `fast-discovery-server -i ID -l HOST -p
+// PORT`, whose ID is its position in --discovery-server's list.
+struct Endpoint {
+  std::string host;  // IPv4 address
+  int port = 0;
+};
+
+// "HOST:PORT[,HOST:PORT...]" and "ADDR[,ADDR...]" (IPv4), for the options; throws
+// std::runtime_error naming the bad entry.
+std::vector<Endpoint> parse_servers(const std::string& list);
+std::vector<std::string> parse_peers(const std::string& list);
+
 struct ParticipantOptions {
   int domain = 0;  // 0..101
   Transport transport = Transport::kUdpLoopback;
+  // Discovery without multicast (the lan transport; either or both): a client of these
+  // discovery servers, and/or unicast announcements to these peers' well-known ports.
+  std::vector<Endpoint> discovery_servers;
+  std::vector<std::string> peers;
   std::string qos_file;           // the XML profiles file
   std::string name;               // participant name, for tools
   bool reliable_streams = false;  // streams reliable (complete recordings) or best effort
