@@ -16,10 +16,12 @@
         <transport_id>shm</transport_id>
         <type>SHM</type>
       </transport_descriptor>
-      <!-- Several computers: every interface. -->
+      <!-- Several computers: every interface. With peers given (option peers), each peer address is
+           tried for participants 0..15: every process of one computer. -->
       <transport_descriptor>
         <transport_id>udp_lan</transport_id>
         <type>UDPv4</type>
+        <maxInitialPeersRange>16</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 

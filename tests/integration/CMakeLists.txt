@@ -21,3 +21,9 @@ target_link_libraries(test_realtime PRIVATE motioncue_service motioncue_test_sup
 add_dependencies(test_realtime motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-record)
 gtest_discover_tests(test_realtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+
+add_executable(test_computers test_computers.cpp)
+target_link_libraries(test_computers PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_computers motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-supervisor motioncue-record)
+gtest_discover_tests(test_computers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

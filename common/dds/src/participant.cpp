@@ -2,9 +2,9 @@
 
 #include <arpa/inet.h>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <sstream>
 
 namespace motioncue::bus {
@@ -94,7 +94,8 @@ Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_str
     eprosima::fastdds::rtps::RemoteServerList_t servers;
     if (!eprosima::fastdds::rtps::load_environment_server_info(list, servers))
       throw std::runtime_error("cannot use the discovery servers " + list);
-    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.discoveryProtocol =
+        eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
     builtin.discovery_config.m_DiscoveryServers = servers;
   }
   for (const std::string& peer : o.peers)  // port 0: every participant's well-known ports

@@ -1,0 +1,188 @@
+// The suite on three "computers": network namespaces joined by a bridge (in a fourth), each
+// with a private /dev/shm shared by its own processes only, so that nothing between computers
+// goes through shared memory. host: flight and supervisor; motion: washout, actuators, platform;
+// instructor: the recorder. With multicast; with multicast off, through --peers and through
+// --discovery-server; and, with multicast off and neither, the silence that those options cure.
+// Needs root (ip netns); says so and skips elsewhere. Only addresses inside the namespaces this
+// test creates (198.18.7.0/24, the range RFC 2544 sets aside for tests) are ever used.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "config_files.hpp"
+#include "csv_table.hpp"
+#include "suite_fixture.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
+
+// The namespaces and the bridge, removed again whatever happens.
+class Computers {
+ public:
+  static constexpr const char* kAddress[3] = {"198.18.7.1", "198.18.7.2", "198.18.7.3"};
+  static constexpr const char* kRole[3] = {"host", "motion", "instructor"};
+
+  explicit Computers(bool multicast) : tag_(std::to_string(::getpid() % 100000)) {
+    // Without multicast: the switch floods no multicast to any port (and does no snooping that
+    // would forward it to listeners). Switching multicast off on the interfaces is not enough:
+    // Fast DDS sends on the interface it names, and the kernel lets it.
+    ok_ = sh("ip netns add " + ns("sw")) &&
+          sh("ip -n " + ns("sw") + " link add br0 type bridge" +
+             (multicast ? "" : " mcast_snooping 0")) &&
+          sh("ip -n " + ns("sw") + " link set br0 up");
+    for (int c = 0; c < 3 && ok_; ++c) {
+      const std::string n = ns(kRole[c]), v = "mc" + tag_ + "v" + std::to_string(c),
+                        p = "mc" + tag_ + "p" + std::to_string(c);
+      ok_ =
+          sh("ip netns add " + n) &&
+          sh("ip link add " + v + " netns " + n + " type veth peer name " + p + " netns " +
+             ns("sw")) &&
+          sh("ip -n " + ns("sw") + " link set " + p + " master br0 up") &&
+          (multicast || sh("bridge -n " + ns("sw") + " link set dev " + p + " mcast_flood off")) &&
+          sh("ip -n " + n + " link set lo up") &&
+          sh("ip -n " + n + " addr add " + kAddress[c] + "/24 dev " + v) &&
+          sh("ip -n " + n + " link set " + v + " up") &&
+          (multicast || sh("ip -n " + n + " link set " + v + " multicast off"));
+    }
+  }
+  ~Computers() {
+    for (const char* r : {"host", "motion", "instructor", "sw"}) sh("ip netns del " + ns(r));
+  }
+  bool ok() const { return ok_; }
+  const std::string& error() const { return error_; }
+  std::string ns(const std::string& role) const { return "mc" + tag_ + role; }
+
+  // A shell on computer c, in its own mount namespace with a private /dev/shm, running
+  // `script` (its programs are its children: stopped with it).
+  std::vector<std::string> shell(int c, const std::string& script) const {
+    return {"/usr/sbin/ip",
+            "netns",
+            "exec",
+            ns(kRole[c]),
+            "unshare",
+            "-m",
+            "--propagation",
+            "private",
+            "/bin/sh",
+            "-c",
+            "mount -t tmpfs -o size=64m tmpfs /dev/shm && " + script};
+  }
+
+ private:
+  bool sh(const std::string& cmd) {
+    const auto r = run_command(cmd);
+    if (r.exit_code != 0 && error_.empty()) error_ = cmd + ": " + r.output;
+    return r.exit_code == 0;
+  }
+  std::string tag_;
+  bool ok_ = false;
+  std::string error_;
+};
+
+#define REQUIRE_ROOT() \
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces stand for the computers"
+
+std::string program(const std::string& svc, const std::string& discovery, const std::string& extra,
+                    const std::string& log) {
+  return bin("motioncue-" + svc) + " --transport lan --domain 43 " + discovery + " " + extra +
+         " > " + log + " 2>&1";
+}
+
+struct Recorded {
+  std::size_t motion = 0, pose = 0, command = 0, engaged_states = 0;
+};
+
+// Flies the periodic track across the three computers for `seconds`, the recorder on the
+// instructor's, and returns what it recorded.
+Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seconds,
+             const std::string& server_script = "") {
+  const std::string d = s.dir() + "/";
+  const std::string scenario = s.periodic_scenario();
+  Child& host = s.start_program(
+      pcs.shell(
+          0, server_script +
+                 program("supervisor", discovery, "--params " + washout_config("AW4G"),
+                         d + "supervisor.log") +
+                 " & " +
+                 program("flight", discovery, "--repeat --scenario " + scenario, d + "flight.log") +
+                 " & wait"),
+      "host");
+  Child& motion = s.start_program(
+      pcs.shell(1, program("platform", discovery, "--engage", d + "platform.log") + " & " +
+                       program("actuators", discovery, "", d + "actuators.log") + " & " +
+                       program("washout", discovery, "--params " + washout_config("AW4G"),
+                               d + "washout.log") +
+                       " & wait"),
+      "motion");
+  Child& rec = s.start_program(
+      pcs.shell(2, "exec " + bin("motioncue-record") + " --transport lan --domain 43 " + discovery +
+                       " --out " + d + "rec --duration " + std::to_string(seconds)),
+      "instructor");
+  EXPECT_TRUE(rec.wait_exit(std::chrono::seconds(static_cast<int>(seconds) + 30))) << rec.output();
+  host.kill9();
+  motion.kill9();
+  Recorded r;
+  const Table motion_t = read_table(d + "rec/aircraft_motion.csv");
+  const Table pose_t = read_table(d + "rec/platform_pose.csv");
+  const Table cmd_t = read_table(d + "rec/actuator_command.csv");
+  const Table state_t = read_table(d + "rec/platform_state.csv");
+  r.motion = motion_t.rows;
+  r.pose = pose_t.rows;
+  r.command = cmd_t.rows;
+  for (std::size_t i = 0; i < state_t.rows; ++i) r.engaged_states += state_t["mode"][i] == 2;
+  return r;
+}
+
+void expect_flowing(const Recorded& r, const Suite& s) {
+  // 14 s at 500 Hz, less discovery and start-up; engaged for the last 10 s or so.
+  EXPECT_GT(r.motion, 3000u) << "aircraft motion did not reach the instructor; logs in " << s.dir();
+  EXPECT_GT(r.pose, 3000u) << "the washout's poses did not";
+  EXPECT_GT(r.command, 3000u) << "the actuator commands did not";
+  EXPECT_GT(r.engaged_states, 500u) << "the base did not engage and follow";
+}
+
+TEST(Computers, TheSuiteRunsAcrossThreeComputersWithMulticast) {
+  REQUIRE_ROOT();
+  Computers pcs(true);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_multicast");
+  expect_flowing(fly(s, pcs, "", 14), s);
+}
+
+TEST(Computers, WithoutMulticastNothingFlowsUnlessDiscoveryIsConfigured) {
+  REQUIRE_ROOT();
+  Computers pcs(false);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_silent");
+  const Recorded r = fly(s, pcs, "", 6);
+  EXPECT_EQ(r.motion, 0u) << "multicast was not off: this test would prove nothing";
+  EXPECT_EQ(r.engaged_states, 0u);
+}
+
+TEST(Computers, WithoutMulticastThePeersOptionConnectsThem) {
+  REQUIRE_ROOT();
+  Computers pcs(false);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_peers");
+  const std::string peers = std::string("--peers ") + Computers::kAddress[0] + "," +
+                            Computers::kAddress[1] + "," + Computers::kAddress[2];
+  expect_flowing(fly(s, pcs, peers, 14), s);
+}
+
+TEST(Computers, WithoutMulticastADiscoveryServerConnectsThem) {
+  REQUIRE_ROOT();
+  Computers pcs(false);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_server");
+  const std::string server = std::string(Computers::kAddress[0]) + ":11811";
+  expect_flowing(fly(s, pcs, "--discovery-server " + server, 14,
+                     "fast-discovery-server -i 0 -l " + std::string(Computers::kAddress[0]) +
+                         " -p 11811 > " + s.dir() + "/server.log 2>&1 & "),
+                 s);
+}
+
+}  // namespace
+}  // namespace motioncue::test
