@@ -8,6 +8,7 @@
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/service/convert.hpp"
+#include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 
 using namespace motioncue;
@@ -41,6 +42,11 @@ int run(cli::Args& args) {
         cmd_out.write(cmd);
       });
   service::announce_ready(kName);
+  // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
+  service::MatchWatch seen(
+      kName,
+      {{"platform poses (motioncue-washout)", [&] { return pose_in.matched(); }},
+       {"actuator-command readers (motioncue-platform)", [&] { return cmd_out.matched(); }}});
   bus::wait_for_stop();
   pose_in.stop();
 

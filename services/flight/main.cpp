@@ -15,6 +15,7 @@
 #include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/freeze.hpp"
+#include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 
 using namespace motioncue;
@@ -64,6 +65,9 @@ int run(cli::Args& args) {
   bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in(
       part, bus::topic::kFlightCommand, "command", /*listen=*/true);
   service::announce_ready(kName);
+  // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
+  service::MatchWatch seen(kName, {{"aircraft-motion readers (motioncue-washout)",
+                                    [&] { return motion_out.matched(); }}});
 
   service::raise_loop_priority(args, kName, service::kFlightPriority);
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;

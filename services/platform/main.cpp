@@ -22,6 +22,7 @@
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
+#include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 
 using namespace motioncue;
@@ -70,6 +71,9 @@ int run(cli::Args& args) {
   service::raise_loop_priority(args, kName, service::kServoPriority);
   if (args.has("--engage")) base.engage();
   service::announce_ready(kName);
+  // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
+  service::MatchWatch seen(
+      kName, {{"actuator commands (motioncue-actuators)", [&] { return cmd_in.matched(); }}});
 
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const double dt = 1.0 / rate;

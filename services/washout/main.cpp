@@ -24,6 +24,7 @@
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
+#include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/washout/param_limiter.hpp"
 #include "motioncue/washout/param_schema.hpp"
@@ -111,6 +112,10 @@ int run(cli::Args& args) {
         if (hand_out && effective_box.try_put(limiter.effective())) hand_out = false;
       });
   service::announce_ready(kName);
+  // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
+  service::MatchWatch seen(
+      kName, {{"aircraft motion (motioncue-flight)", [&] { return motion_in.matched(); }},
+              {"platform-pose readers (motioncue-actuators)", [&] { return pose_out.matched(); }}});
 
   msg::ParamTargets targets;
   msg::ParamStatus status;

@@ -160,6 +160,11 @@ TEST(Computers, WithoutMulticastNothingFlowsUnlessDiscoveryIsConfigured) {
   const Recorded r = fly(s, pcs, "", 6);
   EXPECT_EQ(r.motion, 0u) << "multicast was not off: this test would prove nothing";
   EXPECT_EQ(r.engaged_states, 0u);
+  // And the services say so, rather than run on talking to nobody.
+  std::ifstream f(s.dir() + "/flight.log");
+  const std::string flight((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  EXPECT_NE(flight.find("motioncue-flight: cannot see aircraft-motion readers"), std::string::npos)
+      << flight;
 }
 
 TEST(Computers, WithoutMulticastThePeersOptionConnectsThem) {
