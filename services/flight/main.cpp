@@ -124,6 +124,9 @@ int run(cli::Args& args) {
         loading_id = c.id();
         what = "loading scenario " + c.scenario();
         break;
+      default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
+        return answer(c.id(), false,
+                      "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
     }
     std::printf("%s: %s (from %s)\n", kName, what.c_str(), c.source().c_str());
     std::fflush(stdout);

@@ -13,8 +13,11 @@
 //     change of mode, with the commands taken since the previous state (each one's latency
 //     stays visible). A DDS write is the dearest thing the loop does: a state a tick cost 2 to
 //     3% of a core more than this, one per command 1.5% more.
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include "ControlPubSubTypes.h"
@@ -75,6 +78,29 @@ int run(cli::Args& args) {
   service::MatchWatch seen(
       kName, {{"actuator commands (motioncue-actuators)", [&] { return cmd_in.matched(); }}});
 
+  // What the servo loop has to say, this thread prints: the loop itself never writes to a
+  // terminal or a file (a flood of commands printed from it slowed it from 970 ticks/s to 706).
+  // A line the loop cannot hand over at once (the logger holds the hand-off) is counted, not
+  // waited for.
+  struct LogLine {
+    std::array<char, 192> text{};
+  };
+  service::Handoff<LogLine> log_box(64);
+  std::atomic<unsigned long long> log_dropped{0};
+  std::atomic<bool> log_stop{false};
+  std::thread logger([&] {
+    service::normal_priority();
+    std::vector<LogLine> lines;
+    lines.reserve(64);
+    for (bool last = false; !last;) {
+      last = log_stop.load();
+      std::this_thread::sleep_for(std::chrono::milliseconds(last ? 0 : 50));
+      if (!log_box.try_take_all(lines)) continue;
+      for (const LogLine& l : lines) std::printf("%s\n", l.text.data());
+      std::fflush(stdout);
+    }
+  });
+
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const double dt = 1.0 / rate;
   Arrived in;
@@ -84,6 +110,7 @@ int run(cli::Args& args) {
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
   platform::Mode last_mode = base.status().mode;
   std::int64_t deadline = bus::monotonic_ns();
+  std::int64_t last_now = deadline;
   while (!bus::stop_requested()) {
     deadline += period_ns;
     bus::sleep_until_ns(deadline);
@@ -111,14 +138,18 @@ int run(cli::Args& args) {
         case msg::MotionCommandKind::RESET_FAULT:
           ok = base.reset_fault(&why);
           break;
+        default:  // a kind this base does not know (a foreign writer, a newer IDL)
+          ok = false;
+          why = "unknown motion command kind " + std::to_string(static_cast<int>(mc.kind()));
       }
       st.last_motion_command_id(mc.id());
       st.last_motion_command_accepted(ok);
       service::set_text(st.last_motion_command_reason(), why);
-      std::printf("%s: motion command %llu from %s: %s%s\n", kName,
-                  static_cast<unsigned long long>(mc.id()), mc.source().c_str(),
-                  ok ? "done" : "refused: ", why.c_str());
-      std::fflush(stdout);
+      LogLine line;  // said by the logger thread: the loop never prints
+      std::snprintf(line.text.data(), line.text.size(), "%s: motion command %llu from %.48s: %s%s",
+                    kName, static_cast<unsigned long long>(mc.id()), mc.source().c_str(),
+                    ok ? "done" : "refused: ", why.c_str());
+      if (!log_box.try_put(line)) ++log_dropped;
     }
     const bool fresh = cmd_box.try_take_newest(in);  // 2
     if (fresh) {
@@ -133,7 +164,12 @@ int run(cli::Args& args) {
         st.taken_count(static_cast<std::uint8_t>(st.taken_count() + 1));
       }
     }
-    const platform::BaseStatus& bs = base.step(dt);  // 3
+    // The nominal period (the base's guarantees assume a constant one), unless the loop itself
+    // was held up past the watchdog (stopped, starved): that step is refused and faults the
+    // base, which settles from where it was instead of catching up.
+    const double gap = static_cast<double>(now - last_now) * 1e-9;
+    last_now = now;
+    const platform::BaseStatus& bs = base.step(gap > geometry.command_timeout ? gap : dt);  // 3
     const bool mode_changed = bs.mode != last_mode;
     last_mode = bs.mode;
     if (!(acked || mode_changed || tick - last_state_tick >= state_ticks)) continue;
@@ -150,6 +186,10 @@ int run(cli::Args& args) {
   }
   cmd_in.stop();
   motion_in.stop();
+  log_stop = true;
+  logger.join();
+  if (log_dropped > 0)
+    std::printf("%s: %llu log lines dropped (the logger was busy)\n", kName, log_dropped.load());
   const platform::BaseStatus& fin = base.status();
   std::printf(
       "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, %llu setpoint "

@@ -2,6 +2,7 @@
 // the writer's thread: the contracts below hold either way). Each test its own domain.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -103,6 +104,35 @@ TEST(Bus, AListeningReaderTakesWhatArrivedAndCountsMissedDeadlines) {
   ASSERT_TRUE(eventually([&] { return r.take(p); }));
   EXPECT_GE(r.deadline_misses(), 3u);
   EXPECT_LE(r.deadline_misses(), 10u);
+}
+
+// Samples that arrive while the reader is being created (a stage started, or restarted, into a
+// stream already flowing) must wait for the reader: Fast DDS may deliver before its create call
+// has returned, when the reader cannot take yet (a restarted washout crashed so, now and then).
+// Hundreds of readers created into a stream at full rate: each gets its samples, none crashes.
+TEST(Bus, AnOnSampleReaderCreatedIntoAFlowingStreamWaitsUntilItIsBuilt) {
+  Participant wp(options(88, "pump"));
+  Participant rp(options(88, "readers"));
+  PoseWriter w(wp, topic::kPlatformPose, wp.stream_profile());
+  std::atomic<bool> stop{false};
+  std::thread pump([&] {
+    msg::PlatformPose p;
+    for (unsigned long long k = 1; !stop; ++k) {
+      p.header().seq(k);
+      w.write(p);
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    }
+  });
+  int served = 0;
+  for (int i = 0; i < 300; ++i) {
+    std::atomic<int> got{0};
+    PoseReader r(rp, topic::kPlatformPose, rp.stream_profile(),
+                 [&](const msg::PlatformPose&) { got.fetch_add(1); });
+    if (eventually([&] { return got.load() > 0; }, std::chrono::seconds(5))) ++served;
+  }
+  stop = true;
+  pump.join();
+  EXPECT_EQ(served, 300);
 }
 
 }  // namespace

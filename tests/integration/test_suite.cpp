@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -300,6 +301,66 @@ TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
         return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
       },
       std::chrono::seconds(60)));
+}
+
+// The platform process itself held up (SIGSTOP for 0.5 s, as a starved or stopped process would
+// be): its watchdog counts servo ticks, which stopped too, so the loop measures its own gap. It
+// faults, and settles from where it was without catching up: no setpoint step.
+TEST(Suite, AStalledPlatformFaultsWithoutCatchingUp) {
+  Suite s(44, "stall");
+  Instructor ins(44);
+  Child& platform = s.start_ready("platform", {"--engage"});
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config("AW4G")});
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      std::chrono::seconds(40)))
+      << "the chain never ran";
+  ::kill(platform.pid(), SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(platform.pid(), SIGCONT);
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
+                             std::chrono::seconds(5), &st))
+      << "the platform did not notice its own stall";
+  EXPECT_EQ(service::text_of(st.fault()), "servo loop stalled");
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) {
+        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+      },
+      std::chrono::seconds(60)));
+  const auto& h = ins.history();
+  const double vmax = 0.5;  // m/s: the default geometry's command speed limit
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const auto ticks = static_cast<double>(h[i].tick() - h[i - 1].tick());
+    for (std::size_t a = 0; a < 6; ++a)
+      ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),
+                vmax * 1e-3 * ticks * (1 + 1e-9) + 1e-12)
+          << "setpoint step at state " << i;
+  }
+}
+
+// A motion command of a kind the platform does not know (a foreign writer; 99 is no kind) is
+// refused with its reason, not acknowledged as done; and the servo loop's log line still comes
+// (it is printed by the logger thread, never by the loop).
+TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
+  Suite s(45, "unknown_kind");
+  Instructor ins(45);
+  Child& platform = s.start_ready("platform", {});
+  ins.command(static_cast<msg::MotionCommandKind>(99));
+  msg::PlatformState st;
+  ASSERT_TRUE(
+      ins.wait_state([](const msg::PlatformState& x) { return x.last_motion_command_id() == 1; },
+                     std::chrono::seconds(20), &st))
+      << "no answer";
+  EXPECT_FALSE(st.last_motion_command_accepted());
+  EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "unknown motion command kind 99");
+  EXPECT_EQ(st.mode(), 0);  // nothing happened
+  EXPECT_TRUE(
+      platform.wait_for("motion command 1 from test: refused: unknown motion command kind 99",
+                        std::chrono::seconds(5)))
+      << platform.output();
 }
 
 TEST(Suite, ServicesRefuseBadConfigurationWithAClearMessage) {

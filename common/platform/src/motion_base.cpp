@@ -244,8 +244,9 @@ void MotionBase::follow(double dt) {
 const BaseStatus& MotionBase::step(double dt) {
   if (!(dt >= kMinStep && dt <= g_.command_timeout)) {  // NaN fails too
     ++st_.invalid_steps;
-    if (st_.mode != Mode::kParked && st_.mode != Mode::kFault) fault("invalid servo step");
-    return st_;  // nothing moves, nothing is written
+    if (st_.mode != Mode::kParked && st_.mode != Mode::kFault)
+      fault(dt > g_.command_timeout ? "servo loop stalled" : "invalid servo step");
+    return st_;  // nothing moves, nothing is written: no catching up
   }
   cmd_age_ += dt;
   now_ += dt;

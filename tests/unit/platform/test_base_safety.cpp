@@ -328,7 +328,9 @@ TEST(BaseSafety, AnyDtNeverWritesANonFiniteOrOutOfStrokeSetpoint) {
     }
     EXPECT_GT(base.status().invalid_steps, 0u) << "dt " << bad;
     EXPECT_EQ(base.status().mode, Mode::kFault) << "dt " << bad;
-    EXPECT_EQ(base.status().fault, "invalid servo step");
+    // A step longer than the watchdog is the servo loop itself held up (a stall).
+    EXPECT_EQ(base.status().fault,
+              bad > g.command_timeout ? "servo loop stalled" : "invalid servo step");
     EXPECT_EQ(base.status().clamps, 0u);
   }
 }

@@ -163,8 +163,10 @@ class Reader {
   // it (a listener), in order: no take() and wait() in a thread of the caller's, so one thread
   // wakeup less per sample, in CPU and in latency. on_sample must be quick, must not block,
   // and must guard whatever it shares with other threads. take() and wait() are not for such a
-  // reader. After stop() (or the destructor) returns, on_sample is not running and never runs
-  // again, and what it wrote is visible to the caller.
+  // reader. It may run before the constructor has returned (Fast DDS can deliver while it
+  // creates the reader), so the listener takes through the reader Fast DDS hands it, never
+  // through r_. After stop() (or the destructor) returns, on_sample is not running and never
+  // runs again, and what it wrote is visible to the caller.
   using OnSample = std::function<void(const T&)>;
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
          OnSample on_sample)
@@ -192,12 +194,7 @@ class Reader {
     // the one a take that found nothing saw, there is nothing new.
     const std::uint64_t arrived = listener_.arrivals.load(std::memory_order_acquire);
     if (listening_ && !on_sample_ && arrived == drained_at_) return false;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (r_->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data) {
-        watch_.sample(monotonic_ns());
-        return true;
-      }
+    if (take_from(r_, out)) return true;
     drained_at_ = arrived;
     return false;
   }
@@ -224,6 +221,15 @@ class Reader {
   unsigned long long deadline_misses() const { return watch_.misses(); }
 
  private:
+  bool take_from(eprosima::fastdds::dds::DataReader* r, T& out) {
+    eprosima::fastdds::dds::SampleInfo info;
+    while (r->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) {
+        watch_.sample(monotonic_ns());
+        return true;
+      }
+    return false;
+  }
   void create(const std::string& topic_name, const std::string& profile, bool listen) {
     using eprosima::fastdds::dds::StatusMask;
     r_ = p_.subscriber()->create_datareader_with_profile(
@@ -242,12 +248,13 @@ class Reader {
     std::atomic<std::uint64_t> arrivals{0};
     std::mutex m;  // held while on_sample runs
     bool enabled = true;
-    void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+    // `dr` is valid here even while create_datareader has not returned (r_ not yet set).
+    void on_data_available(eprosima::fastdds::dds::DataReader* dr) override {
       arrival_ns.store(monotonic_ns(), std::memory_order_release);
       arrivals.fetch_add(1, std::memory_order_release);
       if (!reader.on_sample_) return;
       std::lock_guard<std::mutex> lk(m);
-      while (enabled && reader.take(reader.sample_)) reader.on_sample_(reader.sample_);
+      while (enabled && reader.take_from(dr, reader.sample_)) reader.on_sample_(reader.sample_);
     }
   };
   Participant& p_;
