@@ -169,6 +169,28 @@ TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
   EXPECT_LT(worst_len, 1e-9);
 }
 
+// Waits until the faulted base has settled to park on its own, then checks every state seen:
+// nothing non-finite, and no setpoint step (no faster than the command speed limit, 0.5 m/s
+// in the default geometry, between any two states).
+void expect_settled_without_a_step(Instructor& ins) {
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) {
+        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+      },
+      std::chrono::seconds(60)));
+  const auto& h = ins.history();
+  const double vmax = 0.5;  // m/s
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const auto ticks = static_cast<double>(h[i].tick() - h[i - 1].tick());
+    for (std::size_t a = 0; a < 6; ++a) {
+      ASSERT_TRUE(std::isfinite(h[i].setpoint()[a]) && std::isfinite(h[i].measured()[a]));
+      ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),
+                vmax * 1e-3 * ticks * (1 + 1e-9) + 1e-12)
+          << "setpoint step at state " << i;
+    }
+  }
+}
+
 const auto kEngaged = [](const msg::PlatformState& s) { return s.mode() == 2; };
 
 // Kill -9 one stage mid-scenario: the platform settles on its own without a step and nothing
@@ -193,27 +215,7 @@ void kill_and_restart(int domain, const std::string& victim) {
                              std::chrono::seconds(5), &st))
       << "the platform did not notice";
   EXPECT_EQ(service::text_of(st.fault()), "actuator commands stopped");
-  // Settled and parked, on its own.
-  ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) {
-        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
-      },
-      std::chrono::seconds(60)));
-
-  // No step and nothing non-finite in what the base was given, all the way.
-  const auto& h = ins.history();
-  const double vmax = 0.5;  // m/s: the default geometry's command speed limit
-  for (std::size_t i = 1; i < h.size(); ++i) {
-    const double dt =
-        static_cast<double>(h[i].header().stamp_ns() - h[i - 1].header().stamp_ns()) * 1e-9;
-    const auto ticks = static_cast<double>(h[i].tick() - h[i - 1].tick());
-    for (std::size_t a = 0; a < 6; ++a) {
-      ASSERT_TRUE(std::isfinite(h[i].setpoint()[a]) && std::isfinite(h[i].measured()[a]));
-      ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),
-                vmax * 1e-3 * ticks * (1 + 1e-9) + 1e-12)
-          << "setpoint step at state " << i << " (dt " << dt << ")";
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_settled_without_a_step(ins));
 
   // Restart the killed stage; the instructor resets the fault and engages: the suite resumes.
   if (victim == "washout")
@@ -325,20 +327,7 @@ TEST(Suite, AStalledPlatformFaultsWithoutCatchingUp) {
                              std::chrono::seconds(5), &st))
       << "the platform did not notice its own stall";
   EXPECT_EQ(service::text_of(st.fault()), "servo loop stalled");
-  ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) {
-        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
-      },
-      std::chrono::seconds(60)));
-  const auto& h = ins.history();
-  const double vmax = 0.5;  // m/s: the default geometry's command speed limit
-  for (std::size_t i = 1; i < h.size(); ++i) {
-    const auto ticks = static_cast<double>(h[i].tick() - h[i - 1].tick());
-    for (std::size_t a = 0; a < 6; ++a)
-      ASSERT_LE(std::abs(h[i].setpoint()[a] - h[i - 1].setpoint()[a]),
-                vmax * 1e-3 * ticks * (1 + 1e-9) + 1e-12)
-          << "setpoint step at state " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_settled_without_a_step(ins));
 }
 
 // A motion command of a kind the platform does not know (a foreign writer; 99 is no kind) is
