@@ -20,7 +20,10 @@ add_executable(test_realtime test_realtime.cpp)
 target_link_libraries(test_realtime PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
 add_dependencies(test_realtime motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-record)
-gtest_discover_tests(test_realtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+# Each of these load tests sets its own load (two CPU hogs, or readers killed): never two at a
+# time, which would be four hogs and two real-time suites on two cores.
+gtest_discover_tests(test_realtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration
+                     RESOURCE_LOCK realtime_load)
 
 add_executable(test_computers test_computers.cpp)
 target_link_libraries(test_computers PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
