@@ -4,7 +4,8 @@ add_library(motioncue_test_support INTERFACE)
 target_include_directories(motioncue_test_support INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/support")
 target_compile_definitions(motioncue_test_support INTERFACE
   MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}"
-  MOTIONCUE_BIN_DIR="${CMAKE_BINARY_DIR}/services")
+  MOTIONCUE_BIN_DIR="${CMAKE_BINARY_DIR}/services"
+  MOTIONCUE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(motioncue_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 # motioncue_test(NAME LIBS... SOURCES...): one executable, every case its own ctest entry.

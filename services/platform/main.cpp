@@ -56,7 +56,13 @@ int run(cli::Args& args) {
     std::int64_t arrival_ns = 0;
   };
   service::Handoff<Arrived> cmd_box(1);
-  service::Handoff<msg::MotionCommand> motion_box(16);
+  // Each motion command with who sent it: with --security the authenticated identity of its
+  // writer, not the free-text source the command carries.
+  struct Motion {
+    msg::MotionCommand cmd;
+    std::array<char, 48> sender{};
+  };
+  service::Handoff<Motion> motion_box(16);
 
   service::enter_realtime(args, kName);  // before the participant: its threads inherit it
   bus::Participant part(service::participant_options(args, kName));
@@ -69,7 +75,11 @@ int run(cli::Args& args) {
       });
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command",
-      [&](const msg::MotionCommand& c) { motion_box.put(c); });
+      [&](const msg::MotionCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+        Motion m{c, {}};
+        std::snprintf(m.sender.data(), m.sender.size(), "%s", part.sender_of(info).c_str());
+        motion_box.put(m);
+      });
   // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
   service::raise_loop_priority(args, kName, service::kServoPriority);
   if (args.has("--engage")) base.engage();
@@ -104,7 +114,7 @@ int run(cli::Args& args) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   const double dt = 1.0 / rate;
   Arrived in;
-  std::vector<msg::MotionCommand> mcs;
+  std::vector<Motion> mcs;
   mcs.reserve(16);
   msg::PlatformState st;
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
@@ -122,7 +132,8 @@ int run(cli::Args& args) {
     ++tick;
 
     const bool acked = motion_box.try_take_all(mcs);  // 1
-    for (const msg::MotionCommand& mc : mcs) {
+    for (const Motion& m : mcs) {
+      const msg::MotionCommand& mc = m.cmd;
       std::string why;
       bool ok = true;
       switch (mc.kind()) {
@@ -146,8 +157,9 @@ int run(cli::Args& args) {
       st.last_motion_command_accepted(ok);
       service::set_text(st.last_motion_command_reason(), why);
       LogLine line;  // said by the logger thread: the loop never prints
-      std::snprintf(line.text.data(), line.text.size(), "%s: motion command %llu from %.48s: %s%s",
-                    kName, static_cast<unsigned long long>(mc.id()), mc.source().c_str(),
+      std::snprintf(line.text.data(), line.text.size(),
+                    "%s: motion command %llu from %s (says %.32s): %s%s", kName,
+                    static_cast<unsigned long long>(mc.id()), m.sender.data(), mc.source().c_str(),
                     ok ? "done" : "refused: ", why.c_str());
       if (!log_box.try_put(line)) ++log_dropped;
     }

@@ -97,8 +97,10 @@ int run(cli::Args& args) {
       st.last_request_id(req.id());
       st.last_request_accepted(r.accepted);
       st.last_request_reason(r.reason);
-      std::printf("%s: request %llu from %s %s%s\n", kName,
-                  static_cast<unsigned long long>(req.id()), req.source().c_str(),
+      // The sender by its authenticated identity (--security), and what it says it is.
+      std::printf("%s: request %llu from %s (says %s) %s%s\n", kName,
+                  static_cast<unsigned long long>(req.id()),
+                  part.sender_of(requests.info()).c_str(), req.source().c_str(),
                   r.accepted ? "applied" : "refused: ", r.reason.c_str());
       if (r.accepted) publish_targets();
       changed = true;

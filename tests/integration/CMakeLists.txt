@@ -30,3 +30,9 @@ target_link_libraries(test_computers PRIVATE motioncue_service motioncue_test_su
 add_dependencies(test_computers motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-supervisor motioncue-record)
 gtest_discover_tests(test_computers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+
+add_executable(test_security test_security.cpp)
+target_link_libraries(test_security PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_security motioncue-console motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-supervisor motioncue-record)
+gtest_discover_tests(test_security DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)

@@ -11,12 +11,22 @@
 #include <functional>
 #include <memory>
 
+#include "motioncue/dds/participant.hpp"
 #include "motioncue/service/child_process.hpp"
 #include "run_command.hpp"
 
 namespace motioncue::test {
 
 using service::Child;
+
+// The options of a test's own participant (loopback UDP, the shipped QoS profiles).
+inline bus::ParticipantOptions test_participant(int domain, const std::string& name) {
+  bus::ParticipantOptions o;
+  o.domain = domain;
+  o.qos_file = std::string(MOTIONCUE_CONFIG_DIR) + "/qos/motioncue.xml";
+  o.name = name;
+  return o;
+}
 
 class Suite {
  public:
@@ -32,11 +42,14 @@ class Suite {
 
   // Every process started from now on uses reliable streams (complete recordings).
   void reliable_streams() { reliable_ = true; }
+  // Every process started from now on uses DDS Security with its own role's identity in `dir`.
+  void security(const std::string& dir) { security_ = dir; }
 
   Child& start(const std::string& service, std::vector<std::string> args,
                const std::string& tag = "") {
     std::vector<std::string> argv{bin("motioncue-" + service), "--domain", std::to_string(domain_)};
     if (reliable_) argv.insert(argv.end(), {"--streams", "reliable"});
+    if (!security_.empty()) argv.insert(argv.end(), {"--security", security_});
     argv.insert(argv.end(), args.begin(), args.end());
     const std::string log = dir_ + "/" + service + tag + "_" + std::to_string(++started_) + ".log";
     procs_.push_back(std::make_unique<Child>(argv, log));
@@ -106,6 +119,7 @@ class Suite {
   std::string dir_;
   int started_ = 0;
   bool reliable_ = false;
+  std::string security_;
   std::vector<std::unique_ptr<Child>> procs_;
 };
 

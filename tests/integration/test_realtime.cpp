@@ -23,13 +23,7 @@ const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
 class PlatformWatch {
  public:
   explicit PlatformWatch(int domain)
-      : part_([&] {
-          bus::ParticipantOptions o;
-          o.domain = domain;
-          o.qos_file = kConfigs + "/qos/motioncue.xml";
-          o.name = "test-platform-watch";
-          return o;
-        }()),
+      : part_(test_participant(domain, "test-platform-watch")),
         state_(part_, bus::topic::kPlatformState, part_.stream_profile(),
                [this](const msg::PlatformState& s) { note(s); }) {}
   ~PlatformWatch() { state_.stop(); }

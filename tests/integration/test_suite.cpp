@@ -28,13 +28,7 @@ std::string qos() {
 class Instructor {
  public:
   explicit Instructor(int domain)
-      : part_([&] {
-          bus::ParticipantOptions o;
-          o.domain = domain;
-          o.qos_file = qos();
-          o.name = "test-instructor";
-          return o;
-        }()),
+      : part_(test_participant(domain, "test-instructor")),
         state_(part_, bus::topic::kPlatformState, part_.stream_profile()),
         cmd_(part_, bus::topic::kMotionCommand, "command") {}
 

@@ -221,13 +221,7 @@ TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
 class CueWatch {
  public:
   explicit CueWatch(int domain)
-      : part_([&] {
-          bus::ParticipantOptions o;
-          o.domain = domain;
-          o.qos_file = kConfigs + "/qos/motioncue.xml";
-          o.name = "test-cues";
-          return o;
-        }()),
+      : part_(test_participant(domain, "test-cues")),
         motion_(part_, bus::topic::kAircraftMotion, part_.stream_profile(),
                 [this](const msg::AircraftMotion& m) {
                   std::lock_guard<std::mutex> lk(m_);

@@ -1,10 +1,14 @@
 #include "motioncue/dds/participant.hpp"
 
 #include <arpa/inet.h>
+#include <unistd.h>
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
+#include <fastdds/rtps/common/Token.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <sstream>
 
 namespace motioncue::bus {
@@ -72,7 +76,63 @@ std::vector<std::string> parse_peers(const std::string& list) {
   return out;
 }
 
-Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_streams) {
+SecurityFiles security_files(const std::string& dir, const std::string& role) {
+  if (role.empty() || role.find('/') != std::string::npos || role[0] == '.')
+    throw std::runtime_error("'" + role + "' is not a role name");
+  SecurityFiles f{dir + "/ca.pem",
+                  dir + "/permissions_ca.pem",
+                  dir + "/governance.p7s",
+                  dir + "/" + role + "/cert.pem",
+                  dir + "/" + role + "/key.pem",
+                  dir + "/" + role + "/permissions.p7s"};
+  if (::access(f.permissions_ca.c_str(), F_OK) != 0) f.permissions_ca = f.ca;  // one CA for both
+  for (const std::string* file :
+       {&f.ca, &f.permissions_ca, &f.governance, &f.cert, &f.key, &f.permissions})
+    if (::access(file->c_str(), R_OK) != 0)
+      throw std::runtime_error("security: cannot read " + *file +
+                               " (make it with deploy/security/make-pki.sh; is the role '" + role +
+                               "' right?)");
+  return f;
+}
+
+// Who each discovered participant is: the subject of the identity its discovery data carries
+// (with security, a participant is discovered only once it has authenticated, and only a
+// permitted one's writers match).
+struct Participant::Identities : eprosima::fastdds::dds::DomainParticipantListener {
+  void on_participant_discovery(
+      eprosima::fastdds::dds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const auto& prefix = info.info.m_guid.guidPrefix;
+    std::lock_guard<std::mutex> lk(m);
+    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+      by_prefix.erase(prefix);
+      return;
+    }
+    const std::string* sn = eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(
+        info.info.identity_token_, "dds.cert.sn");
+    by_prefix[prefix] = sn != nullptr ? common_name(*sn) : std::string("unknown");
+  }
+  // "CN=instructor,O=motioncue" or "/O=motioncue/CN=instructor": "instructor".
+  static std::string common_name(const std::string& subject) {
+    const auto at = subject.find("CN=");
+    if (at == std::string::npos) return subject;
+    const auto end = subject.find_first_of(",/", at);
+    return subject.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
+  }
+  mutable std::mutex m;
+  std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> by_prefix;
+};
+
+std::string Participant::sender_of(const eprosima::fastdds::dds::SampleInfo& info) const {
+  if (!secure_) return "unauthenticated";
+  std::lock_guard<std::mutex> lk(ids_->m);
+  const auto it = ids_->by_prefix.find(info.sample_identity.writer_guid().guidPrefix);
+  return it != ids_->by_prefix.end() ? it->second : "unknown";
+}
+
+Participant::Participant(const ParticipantOptions& o)
+    : ids_(std::make_unique<Identities>()), reliable_(o.reliable_streams) {
   if (o.domain < 0 || o.domain > 101)
     throw std::runtime_error("domain " + std::to_string(o.domain) + " is not in 0..101");
   auto* factory = DomainParticipantFactory::get_instance();
@@ -100,8 +160,33 @@ Participant::Participant(const ParticipantOptions& o) : reliable_(o.reliable_str
   }
   for (const std::string& peer : o.peers)  // port 0: every participant's well-known ports
     builtin.initialPeersList.push_back(udp_locator(peer, 0));
+  if (!o.security_dir.empty()) {
+    const SecurityFiles f = security_files(o.security_dir, o.role);
+    auto& props = qos.properties().properties();
+    auto set = [&](const std::string& name, const std::string& value) {
+      props.emplace_back(name, value);
+    };
+    const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+    const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+    set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    set(auth + "identity_ca", "file://" + f.ca);
+    set(auth + "identity_certificate", "file://" + f.cert);
+    set(auth + "private_key", "file://" + f.key);
+    set("dds.sec.access.plugin", "builtin.Access-Permissions");
+    set(access + "permissions_ca", "file://" + f.permissions_ca);
+    set(access + "governance", "file://" + f.governance);
+    set(access + "permissions", "file://" + f.permissions);
+    set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    secure_ = true;
+  }
   qos.name(o.name);
-  p_ = factory->create_participant(o.domain, qos);
+  p_ = factory->create_participant(o.domain, qos, ids_.get(),
+                                   eprosima::fastdds::dds::StatusMask::none());
+  if (p_ == nullptr && secure_)
+    throw std::runtime_error("cannot create a secure participant as '" + o.role + "' from " +
+                             o.security_dir +
+                             ": its certificate, key, permissions or governance were refused "
+                             "(signed by another CA? expired? for another domain?)");
   if (p_ == nullptr)
     throw std::runtime_error(std::string("cannot create a participant with profile ") + profile);
   publisher_ = p_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);

@@ -49,7 +49,20 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   }
   if ((!o.discovery_servers.empty() || !o.peers.empty()) && o.transport != bus::Transport::kLan)
     throw cli::UsageError("--discovery-server and --peers are for --transport lan");
+  if (args.has("--security")) {
+    o.security_dir = args.get("--security");
+    o.role = args.has("--role") ? args.get("--role") : default_role(name);
+  } else if (args.has("--role")) {
+    throw cli::UsageError("--role is for --security");
+  }
   return o;
+}
+
+std::string default_role(const std::string& executable) {
+  if (executable == "motioncue-console" || executable == "motioncue-suite") return "instructor";
+  if (executable == "motioncue-record") return "recorder";
+  const std::string prefix = "motioncue-";
+  return executable.rfind(prefix, 0) == 0 ? executable.substr(prefix.size()) : executable;
 }
 
 int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
@@ -71,7 +84,12 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                 "discover through these Fast DDS discovery servers (no multicast needed; the k-th "
                 "is fast-discovery-server -i k)")
         .option("--peers", "ADDR[,ADDR...]",
-                "announce to these computers by unicast as well (no multicast needed)");
+                "announce to these computers by unicast as well (no multicast needed)")
+        .option("--security", "DIR",
+                "DDS Security: authenticate with this role's identity from DIR "
+                "(deploy/security/make-pki.sh) and talk only to authenticated, permitted peers")
+        .option("--role", "NAME",
+                "the identity to take from --security's DIR (default: " + default_role(name) + ")");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));

@@ -72,7 +72,22 @@ struct ParticipantOptions {
   std::string qos_file;           // the XML profiles file
   std::string name;               // participant name, for tools
   bool reliable_streams = false;  // streams reliable (complete recordings) or best effort
+  // DDS Security (deploy/security/make-pki.sh): when set, this participant authenticates with
+  // the identity of `role` in this directory (ROLE/cert.pem, ROLE/key.pem,
+  // ROLE/permissions.p7s; ca.pem and governance.p7s beside them) and talks only to
+  // participants that authenticate too, each only on the topics its permissions allow.
+  std::string security_dir;
+  std::string role;
 };
+
+// The files of a role's identity in a security directory, checked: throws std::runtime_error
+// naming the first one missing or unreadable. The CA that signed the governance and the
+// permissions is DIR/permissions_ca.pem where a site keeps one apart, else DIR/ca.pem (the
+// identity CA, as make-pki.sh makes it).
+struct SecurityFiles {
+  std::string ca, permissions_ca, governance, cert, key, permissions;
+};
+SecurityFiles security_files(const std::string& dir, const std::string& role);
 
 class Participant {
  public:
@@ -92,7 +107,18 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
 
+  bool secure() const { return secure_; }
+  // Who wrote a sample. With security: the authenticated identity of the writer's participant
+  // (the CN of its certificate, "instructor"), which only an authenticated participant that its
+  // permissions let write the topic can have sent; "unknown" if its participant is not (or no
+  // longer) discovered. Without security: "unauthenticated" (anyone on the network could have
+  // written it; the sample's free-text source says only what the sender claims).
+  std::string sender_of(const eprosima::fastdds::dds::SampleInfo& info) const;
+
  private:
+  struct Identities;
+  std::unique_ptr<Identities> ids_;
+  bool secure_ = false;
   eprosima::fastdds::dds::DomainParticipant* p_ = nullptr;
   bool reliable_ = false;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -108,7 +134,7 @@ class Writer {
     w_ = p.publisher()->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
     if (w_ == nullptr)
       throw std::runtime_error("cannot create writer on " + topic_name + " with profile " +
-                               profile);
+                               profile + (p.secure() ? " (not permitted to this role?)" : ""));
   }
   ~Writer() { p_.publisher()->delete_datawriter(w_); }
   Writer(const Writer&) = delete;
@@ -170,6 +196,14 @@ class Reader {
   using OnSample = std::function<void(const T&)>;
   Reader(Participant& p, const std::string& topic_name, const std::string& profile,
          OnSample on_sample)
+      : Reader(p, topic_name, profile,
+               OnSampleInfo([f = std::move(on_sample)](
+                                const T& s, const eprosima::fastdds::dds::SampleInfo&) { f(s); })) {
+  }
+  // The same, with each sample's SampleInfo (its writer, for Participant::sender_of).
+  using OnSampleInfo = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
+  Reader(Participant& p, const std::string& topic_name, const std::string& profile,
+         OnSampleInfo on_sample)
       : p_(p), listener_(*this), on_sample_(std::move(on_sample)), listening_(true) {
     create(topic_name, profile, true);
   }
@@ -194,10 +228,12 @@ class Reader {
     // the one a take that found nothing saw, there is nothing new.
     const std::uint64_t arrived = listener_.arrivals.load(std::memory_order_acquire);
     if (listening_ && !on_sample_ && arrived == drained_at_) return false;
-    if (take_from(r_, out)) return true;
+    if (take_from(r_, out, info_)) return true;
     drained_at_ = arrived;
     return false;
   }
+  // The SampleInfo of the sample take() returned last.
+  const eprosima::fastdds::dds::SampleInfo& info() const { return info_; }
   // Blocks up to `timeout` for data (a WaitSet: wakes on arrival). Without the arrival
   // listener only; with it, poll take() at the loop's own rate.
   bool wait(std::chrono::nanoseconds timeout) {
@@ -221,8 +257,8 @@ class Reader {
   unsigned long long deadline_misses() const { return watch_.misses(); }
 
  private:
-  bool take_from(eprosima::fastdds::dds::DataReader* r, T& out) {
-    eprosima::fastdds::dds::SampleInfo info;
+  bool take_from(eprosima::fastdds::dds::DataReader* r, T& out,
+                 eprosima::fastdds::dds::SampleInfo& info) {
     while (r->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data) {
         watch_.sample(monotonic_ns());
@@ -237,7 +273,7 @@ class Reader {
         listen ? StatusMask::data_available() : StatusMask::none());
     if (r_ == nullptr)
       throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
-                               profile);
+                               profile + (p_.secure() ? " (not permitted to this role?)" : ""));
     r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
     waitset_.attach_condition(r_->get_statuscondition());
   }
@@ -254,15 +290,18 @@ class Reader {
       arrivals.fetch_add(1, std::memory_order_release);
       if (!reader.on_sample_) return;
       std::lock_guard<std::mutex> lk(m);
-      while (enabled && reader.take_from(dr, reader.sample_)) reader.on_sample_(reader.sample_);
+      while (enabled && reader.take_from(dr, reader.sample_, reader.sample_info_))
+        reader.on_sample_(reader.sample_, reader.sample_info_);
     }
   };
   Participant& p_;
   Listener listener_;
-  OnSample on_sample_;
+  OnSampleInfo on_sample_;
   bool listening_;
-  std::uint64_t drained_at_ = ~std::uint64_t{0};  // arrivals when a take last found nothing
-  T sample_;                                      // the listener thread's
+  std::uint64_t drained_at_ = ~std::uint64_t{0};    // arrivals when a take last found nothing
+  T sample_;                                        // the listener thread's
+  eprosima::fastdds::dds::SampleInfo sample_info_;  // the listener thread's
+  eprosima::fastdds::dds::SampleInfo info_;         // take()'s
   eprosima::fastdds::dds::DataReader* r_ = nullptr;
   eprosima::fastdds::dds::WaitSet waitset_;
   StreamWatch watch_;

@@ -17,6 +17,10 @@ std::string config_dir();
 
 bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name);
 
+// The security role an executable takes by default: motioncue-console and motioncue-suite
+// "instructor", motioncue-record "recorder", every other motioncue-NAME "NAME".
+std::string default_role(const std::string& executable);
+
 // Declares the common options, parses, applies --config, runs. Prints "NAME: message" on
 // errors. `run` returns the exit code.
 int service_main(int argc, char** argv, const std::string& name, const std::string& summary,

@@ -1,0 +1,239 @@
+// DDS Security (multi-process, loopback, one domain per test): the suite end to end with
+// --security; a participant without credentials sees and moves nothing; the recorder's identity
+// cannot command the base, neither with its own permissions nor with forged ones.
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "AircraftMotionPubSubTypes.h"
+#include "ControlPubSubTypes.h"
+#include "PlatformPubSubTypes.h"
+#include "config_files.hpp"
+#include "csv_table.hpp"
+#include "motioncue/dds/participant.hpp"
+#include "suite_fixture.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
+const std::string kMakePki = std::string(MOTIONCUE_SOURCE_DIR) + "/deploy/security/make-pki.sh";
+
+// A fresh PKI for the test (deploy/security/make-pki.sh), in the suite's directory.
+std::string make_pki(const Suite& s, const std::string& name = "pki") {
+  const std::string dir = s.dir() + "/" + name;
+  const CommandResult r = run_command(kMakePki + " " + dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir;
+}
+
+std::string console(const Suite& s, const std::string& security, const std::string& words) {
+  return bin("motioncue-console") + " --domain " + std::to_string(s.domain()) + " " +
+         (security.empty() ? "" : "--security " + security + " ") + words;
+}
+
+// Until the console (with these credentials) shows `text` in its status line, or the timeout.
+bool status_shows(const Suite& s, const std::string& security, const std::string& text,
+                  std::chrono::seconds timeout = std::chrono::seconds(30)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (run_command(console(s, security, "status")).output.find(text) != std::string::npos)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// A participant without credentials: a reader on every topic and a writer on every command
+// topic, the actuators' included (not a reader there too: it would match its own writer).
+class Intruder {
+ public:
+  explicit Intruder(int domain)
+      : part_(test_participant(domain, "intruder")),
+        motion_(part_, bus::topic::kAircraftMotion, part_.stream_profile()),
+        phase_(part_, bus::topic::kFlightPhase, "state"),
+        pose_(part_, bus::topic::kPlatformPose, part_.stream_profile()),
+        state_(part_, bus::topic::kPlatformState, part_.stream_profile()),
+        targets_(part_, bus::topic::kParamTargets, "state"),
+        status_(part_, bus::topic::kParamStatus, "state"),
+        supervisor_(part_, bus::topic::kSupervisorStatus, "state"),
+        stop_(part_, bus::topic::kMotionCommand, "command"),
+        request_(part_, bus::topic::kParamRequest, "command"),
+        flight_(part_, bus::topic::kFlightCommand, "command"),
+        actuator_(part_, bus::topic::kActuatorCommand, part_.stream_profile()) {}
+
+  // Writes on every command topic (an emergency stop, a parameter change, a freeze, an actuator
+  // command at full stroke) and counts whatever it reads.
+  void attack() {
+    msg::MotionCommand m;
+    m.id(++id_);
+    m.kind(msg::MotionCommandKind::EMERGENCY_STOP);
+    m.source("motioncue-console");
+    stop_.write(m);
+    msg::ParamRequest r;
+    r.id(id_);
+    r.kind(msg::ParamRequestKind::SET_ONE);
+    r.name("surge.K");
+    r.value(0.1);
+    request_.write(r);
+    msg::FlightCommand f;
+    f.id(id_);
+    f.kind(msg::FlightCommandKind::FREEZE);
+    flight_.write(f);
+    msg::ActuatorCommand a;
+    a.header().seq(id_);
+    a.length().fill(10.0);
+    actuator_.write(a);
+    read_all();
+  }
+  int matches() const {
+    return motion_.matched() + phase_.matched() + pose_.matched() + state_.matched() +
+           targets_.matched() + status_.matched() + supervisor_.matched() + stop_.matched() +
+           request_.matched() + flight_.matched() + actuator_.matched();
+  }
+  unsigned long long samples() const { return samples_; }
+
+ private:
+  template <class R, class T>
+  void drain(R& r, T& sample) {
+    while (r.take(sample)) ++samples_;
+  }
+  void read_all() {
+    msg::AircraftMotion am;
+    drain(motion_, am);
+    msg::FlightPhase fp;
+    drain(phase_, fp);
+    msg::PlatformPose pp;
+    drain(pose_, pp);
+    msg::PlatformState ps;
+    drain(state_, ps);
+    msg::ParamTargets pt;
+    drain(targets_, pt);
+    msg::ParamStatus pst;
+    drain(status_, pst);
+    msg::SupervisorStatus ss;
+    drain(supervisor_, ss);
+  }
+
+  bus::Participant part_;
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_;
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase_;
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_;
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_;
+  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status_;
+  bus::Reader<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> supervisor_;
+  bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> stop_;
+  bus::Writer<msg::ParamRequest, msg::ParamRequestPubSubType> request_;
+  bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flight_;
+  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> actuator_;
+  unsigned long long id_ = 0, samples_ = 0;
+};
+
+// The whole suite with --security, the recorder and the console with their own identities:
+// every stage flows, the console engages and parks the base, the platform's and the
+// supervisor's logs name the instructor by its authenticated identity. All the while a
+// participant without credentials matches nothing, reads nothing, and its emergency stops,
+// parameter requests, freezes and actuator commands change nothing.
+TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing) {
+  Suite s(50, "secure_suite");
+  const std::string pki = make_pki(s);
+  s.security(pki);
+  Intruder intruder(s.domain());
+  Child& supervisor = s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  Child& platform = s.start_ready("platform", {});
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config("AW4G")});
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat", "--wait-subscribers", "1"});
+  Child& rec = s.start("record", {"--out", s.dir() + "/rec", "--duration", "12"});
+
+  const CommandResult engage = run_command(console(s, pki, "engage"));
+  EXPECT_EQ(engage.exit_code, 0) << engage.output;
+  ASSERT_TRUE(status_shows(s, pki, "MOTION ENGAGED")) << "logs in " << s.dir();
+  const CommandResult set = run_command(console(s, pki, "set sway_roll.W3 60"));
+  EXPECT_EQ(set.exit_code, 0) << set.output;
+
+  // The intruder attacks for as long as the recording runs.
+  while (rec.running()) {
+    intruder.attack();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(intruder.matches(), 0) << "a participant without credentials matched";
+  EXPECT_EQ(intruder.samples(), 0u) << "a participant without credentials read samples";
+  EXPECT_TRUE(status_shows(s, pki, "MOTION ENGAGED", std::chrono::seconds(5)))
+      << "the base did not stay engaged under the intruder's emergency stops";
+
+  const CommandResult park = run_command(console(s, pki, "park"));
+  EXPECT_EQ(park.exit_code, 0) << park.output;
+  EXPECT_TRUE(
+      platform.wait_for("from instructor (says motioncue-console): done", std::chrono::seconds(5)))
+      << platform.output();
+  EXPECT_EQ(count(platform.output(), "): done"),
+            count(platform.output(), "from instructor (says motioncue-console): done"))
+      << "every motion command obeyed came from the instructor:\n"
+      << platform.output();
+  EXPECT_TRUE(supervisor.wait_for("from instructor (says motioncue-console) applied",
+                                  std::chrono::seconds(5)))
+      << supervisor.output();
+
+  const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
+  const Table cmd = read_table(s.dir() + "/rec/actuator_command.csv");
+  const Table state = read_table(s.dir() + "/rec/platform_state.csv");
+  EXPECT_GT(pose.rows, 2000u) << "the recorder did not record the washout's poses";
+  EXPECT_GT(cmd.rows, 2000u) << "nor the actuator commands";
+  EXPECT_GT(state.rows, 1000u) << "nor the platform's state";
+  const Table param = read_table(s.dir() + "/rec/param_status.csv");
+  EXPECT_GT(param.rows, 0u) << "nor the parameter status (an encrypted topic)";
+}
+
+// The recorder's identity cannot make the base obey a motion command: with its own (genuine)
+// permissions it cannot even create the writer; with permissions it forged itself (signed by a
+// CA of its own) it cannot join. The instructor's emergency stop, after both, is obeyed.
+TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
+  Suite s(51, "secure_roles");
+  const std::string pki = make_pki(s);
+  s.security(pki);
+  Child& platform = s.start_ready("platform", {"--engage"});
+  ASSERT_TRUE(status_shows(s, pki, "MOTION ENGAGED")) << platform.output();
+
+  const CommandResult own = run_command(console(s, pki, "--role recorder estop"));
+  EXPECT_EQ(own.exit_code, 1) << own.output;
+  EXPECT_NE(own.output.find("not permitted to this role"), std::string::npos) << own.output;
+
+  // Forged: the recorder's real identity, and permissions to write motion commands signed by a
+  // CA of the intruder's own (which its local Fast DDS is told to trust).
+  const std::string rogue = make_pki(s, "rogue");
+  const std::string forged = s.dir() + "/forged";
+  const CommandResult made = run_command(
+      "set -e; mkdir -p " + forged + "/recorder; cp " + pki + "/ca.pem " + forged + "/ca.pem; cp " +
+      rogue + "/ca.pem " + forged + "/permissions_ca.pem; cp " + rogue + "/governance.p7s " +
+      forged + "/; cp " + pki + "/recorder/cert.pem " + pki + "/recorder/key.pem " + forged +
+      "/recorder/; sed 's/CN=instructor,/CN=recorder,/' " + rogue +
+      "/instructor/permissions.xml > " + forged +
+      "/recorder/permissions.xml; openssl smime -sign " + "-in " + forged +
+      "/recorder/permissions.xml -text -out " + forged + "/recorder/permissions.p7s -signer " +
+      rogue + "/ca.pem -inkey " + rogue + "/ca.key");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  const CommandResult forged_stop = run_command(console(s, forged, "--role recorder estop"));
+  EXPECT_EQ(forged_stop.exit_code, 3) << forged_stop.output;
+  EXPECT_NE(forged_stop.output.find("no platform"), std::string::npos) << forged_stop.output;
+
+  EXPECT_TRUE(status_shows(s, pki, "MOTION ENGAGED", std::chrono::seconds(5)))
+      << "the base obeyed the recorder";
+  EXPECT_EQ(platform.output().find("motion command"), std::string::npos) << platform.output();
+
+  const CommandResult stop = run_command(console(s, pki, "estop"));
+  EXPECT_EQ(stop.exit_code, 0) << stop.output;
+  EXPECT_TRUE(
+      platform.wait_for("from instructor (says motioncue-console): done", std::chrono::seconds(5)))
+      << platform.output();
+}
+
+}  // namespace
+}  // namespace motioncue::test
