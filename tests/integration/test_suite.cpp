@@ -340,9 +340,10 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
   EXPECT_FALSE(st.last_motion_command_accepted());
   EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "unknown motion command kind 99");
   EXPECT_EQ(st.mode(), 0);  // nothing happened
-  EXPECT_TRUE(
-      platform.wait_for("motion command 1 from test: refused: unknown motion command kind 99",
-                        std::chrono::seconds(5)))
+  EXPECT_TRUE(platform.wait_for(
+      "motion command 1 from unauthenticated (says test): refused: unknown motion "
+      "command kind 99",
+      std::chrono::seconds(5)))
       << platform.output();
 }
 
