@@ -68,11 +68,14 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   const std::vector<std::string> common{
       "--domain", std::to_string(domain), "--transport", transport,
       "--qos",    args.get("--qos"),      "--streams",   args.get("--streams")};
+  std::vector<std::string> common_all = common;
+  if (args.has("--security"))
+    common_all.insert(common_all.end(), {"--security", args.get("--security")});
   std::vector<std::unique_ptr<service::Child>> procs;
   const char* names[3] = {"platform", "actuators", "washout"};
   for (const char* svc : names) {
     std::vector<std::string> argv{bin + "/motioncue-" + svc};
-    argv.insert(argv.end(), common.begin(), common.end());
+    argv.insert(argv.end(), common_all.begin(), common_all.end());
     if (std::string(svc) == "platform") argv.push_back("--engage");
     if (args.has("--realtime")) argv.push_back("--realtime");
     procs.push_back(std::make_unique<service::Child>(
@@ -89,6 +92,10 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   po.transport = bus::parse_transport(transport);
   po.qos_file = args.get("--qos");
   po.reliable_streams = args.get("--streams") == "reliable";
+  if (args.has("--security")) {  // the bench's own identity (make-pki.sh makes it)
+    po.security_dir = args.get("--security");
+    po.role = args.has("--role") ? args.get("--role") : "bench";
+  }
   bus::Participant part(po);
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
       part, bus::topic::kAircraftMotion, part.stream_profile());
@@ -144,9 +151,10 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
 
   std::vector<double> v;
   for (const auto& [seq, us] : latency_us) v.push_back(us);
-  std::printf("%s over %s, %s streams: %zu samples at %.0f Hz, %zu commands seen at the platform\n",
-              kName, transport == "udp" ? "UDP loopback" : "shared memory",
-              args.get("--streams").c_str(), n, rate, v.size());
+  std::printf(
+      "%s over %s, %s streams%s: %zu samples at %.0f Hz, %zu commands seen at the platform\n",
+      kName, transport == "udp" ? "UDP loopback" : "shared memory", args.get("--streams").c_str(),
+      args.has("--security") ? ", DDS Security" : "", n, rate, v.size());
   std::printf("  latency  p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n",
               percentile(v, 50), percentile(v, 99), percentile(v, 99.9),
               v.empty() ? NAN : *std::max_element(v.begin(), v.end()));
