@@ -193,6 +193,7 @@ std::string status_line(const View& v) {
                          : "NO PLATFORM";
   if (v.have_platform && v.platform.fault()[0] != '\0')
     mode += " (" + service::text_of(v.platform.fault()) + ")";
+  if (v.have_platform && v.platform.local_stop()) mode += " LOCAL STOP";
   std::string s = "MOTION " + mode;
   if (v.have_phase) s += " | flight " + v.phase.scenario() + (v.phase.frozen() ? " FROZEN" : "");
   s += " | set " + (v.have_supervisor ? v.supervisor.active_set() : std::string("?"));

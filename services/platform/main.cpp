@@ -9,10 +9,15 @@
 //     latency from the aircraft sample's origin stamp to its arrival here;
 //  3. one base step: modes, watchdog (commands late, stopped or non-finite settle the base),
 //     driver write and read;
+//  0. the local stop input (--stop-input, a hardwired button on this computer): while it is
+//     active the base is stopped and cannot be engaged, whatever DDS says;
 //  4. the platform state: at --state-rate (250 Hz), and at once after a motion command or a
 //     change of mode, with the commands taken since the previous state (each one's latency
 //     stays visible). A DDS write is the dearest thing the loop does: a state a tick cost 2 to
 //     3% of a core more than this, one per command 1.5% more.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -33,6 +38,43 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-platform";
+
+// The local stop input: a file whose first byte is '1' while the stop is pressed (a GPIO line's
+// sysfs value file, or a file a button's daemon keeps), read every 5 ms on a thread of its own
+// (a file read may block; the servo loop only reads an atomic). It fails safe: a file that
+// cannot be opened or read counts as pressed.
+class StopInput {
+ public:
+  explicit StopInput(std::string path) : path_(std::move(path)) {
+    active_ = read_active();  // the state before the loop starts
+    thread_ = std::thread([this] {
+      service::normal_priority();
+      while (!stop_.load()) {
+        active_.store(read_active());
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+  }
+  ~StopInput() {
+    stop_ = true;
+    thread_.join();
+  }
+  bool active() const { return active_.load(std::memory_order_relaxed); }
+  bool unreadable() const { return unreadable_.load(std::memory_order_relaxed); }
+
+ private:
+  bool read_active() {
+    const int fd = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+    char c = 0;
+    const bool ok = fd >= 0 && ::pread(fd, &c, 1, 0) == 1;
+    if (fd >= 0) ::close(fd);
+    unreadable_.store(!ok);
+    return !ok || c == '1';
+  }
+  std::string path_;
+  std::atomic<bool> active_{true}, unreadable_{false}, stop_{false};
+  std::thread thread_;
+};
 
 int run(cli::Args& args) {
   const double rate = args.get_double("--rate");
@@ -82,7 +124,10 @@ int run(cli::Args& args) {
       });
   // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
   service::raise_loop_priority(args, kName, service::kServoPriority);
-  if (args.has("--engage")) base.engage();
+  std::unique_ptr<StopInput> stop_input;
+  if (args.has("--stop-input")) stop_input = std::make_unique<StopInput>(args.get("--stop-input"));
+  const auto stop_pressed = [&] { return stop_input && stop_input->active(); };
+  if (args.has("--engage") && !stop_pressed()) base.engage();
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(
@@ -119,6 +164,7 @@ int run(cli::Args& args) {
   msg::PlatformState st;
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
   platform::Mode last_mode = base.status().mode;
+  bool stop_was_pressed = false;
   std::int64_t deadline = bus::monotonic_ns();
   std::int64_t last_now = deadline;
   while (!bus::stop_requested()) {
@@ -131,6 +177,25 @@ int run(cli::Args& args) {
     }
     ++tick;
 
+    const bool pressed = stop_pressed();  // 0
+    bool stopped_locally = false;
+    if (pressed != stop_was_pressed) {
+      LogLine line;
+      std::snprintf(line.text.data(), line.text.size(), "%s: local stop input %s", kName,
+                    !pressed                   ? "released"
+                    : stop_input->unreadable() ? "unreadable: stopping (fails safe)"
+                                               : "pressed: stopping");
+      if (!log_box.try_put(line)) ++log_dropped;
+      stop_was_pressed = pressed;
+      stopped_locally = pressed;
+    }
+    const platform::Mode mode_now = base.status().mode;
+    if (pressed &&
+        (mode_now == platform::Mode::kEngaging || mode_now == platform::Mode::kEngaged)) {
+      base.emergency_stop();
+      stopped_locally = true;
+    }
+
     const bool acked = motion_box.try_take_all(mcs);  // 1
     for (const Motion& m : mcs) {
       const msg::MotionCommand& mc = m.cmd;
@@ -138,7 +203,10 @@ int run(cli::Args& args) {
       bool ok = true;
       switch (mc.kind()) {
         case msg::MotionCommandKind::ENGAGE:
-          ok = base.engage(&why);
+          if (pressed)
+            ok = false, why = "the local stop input is active";
+          else
+            ok = base.engage(&why);
           break;
         case msg::MotionCommandKind::PARK:
           ok = base.park(&why);
@@ -184,9 +252,11 @@ int run(cli::Args& args) {
     const platform::BaseStatus& bs = base.step(gap > geometry.command_timeout ? gap : dt);  // 3
     const bool mode_changed = bs.mode != last_mode;
     last_mode = bs.mode;
-    if (!(acked || mode_changed || tick - last_state_tick >= state_ticks)) continue;
+    if (!(acked || mode_changed || stopped_locally || tick - last_state_tick >= state_ticks))
+      continue;
     last_state_tick = tick;  // 4
     service::fill_state(st, bs, base.achieved_pose());
+    st.local_stop(pressed);
     st.tick(tick);
     st.commands_received(received);
     st.header().seq(++seq);
@@ -227,6 +297,10 @@ int main(int argc, char** argv) {
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
+            .option("--stop-input", "FILE",
+                    "local stop input (a hardwired button): a file whose first byte is 1 while "
+                    "pressed, e.g. a GPIO line's sysfs value; pressed or unreadable, the base "
+                    "stops and cannot be engaged")
             .flag("--realtime",
                   "SCHED_FIFO (servo loop above the DDS threads) and locked memory (root or "
                   "RLIMIT_RTPRIO)");

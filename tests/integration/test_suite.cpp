@@ -347,6 +347,48 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
       << platform.output();
 }
 
+// The platform's local stop input (a hardwired button on its own computer): pressed, the base
+// stops and refuses to engage, whatever comes over DDS; released, it engages again; a stop input
+// that cannot be read counts as pressed.
+TEST(Suite, TheLocalStopInputStopsTheBaseAndKeepsItStopped) {
+  Suite s(46, "local_stop");
+  Instructor ins(46);
+  const std::string button = s.dir() + "/stop_button";
+  std::ofstream(button) << "0\n";
+  Child& platform = s.start_ready("platform", {"--engage", "--stop-input", button});
+  ASSERT_TRUE(ins.wait_state(kEngaged, std::chrono::seconds(20))) << platform.output();
+
+  std::ofstream(button) << "1\n";
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.local_stop(); },
+                             std::chrono::seconds(5), &st))
+      << platform.output();
+  EXPECT_EQ(st.mode(), 3) << "pressed: settling to park";
+  ins.command(msg::MotionCommandKind::ENGAGE);
+  ASSERT_TRUE(
+      ins.wait_state([](const msg::PlatformState& x) { return x.last_motion_command_id() == 1; },
+                     std::chrono::seconds(10), &st));
+  EXPECT_FALSE(st.last_motion_command_accepted());
+  EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "the local stop input is active");
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
+                             std::chrono::seconds(20)))
+      << "the base did not settle to park";
+
+  std::ofstream(button) << "0\n";
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return !x.local_stop(); },
+                             std::chrono::seconds(5)));
+  ins.command(msg::MotionCommandKind::ENGAGE);
+  ASSERT_TRUE(ins.wait_state(kEngaged, std::chrono::seconds(20))) << "released: it engages";
+
+  ::unlink(button.c_str());  // the wire cut: fails safe
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.local_stop(); },
+                             std::chrono::seconds(5), &st));
+  EXPECT_EQ(st.mode(), 3);
+  EXPECT_TRUE(platform.wait_for("local stop input unreadable: stopping (fails safe)",
+                                std::chrono::seconds(5)))
+      << platform.output();
+}
+
 TEST(Suite, ServicesRefuseBadConfigurationWithAClearMessage) {
   Suite s(25, "badconfig");
   Child& w = s.start("washout", {"--params", "/nonexistent.yaml"});
