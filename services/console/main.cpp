@@ -86,15 +86,18 @@ class Station {
     return view_;
   }
   // Polls until pred(view) or the timeout.
-  bool wait(const std::function<bool(const View&)>& pred, std::chrono::milliseconds timeout) {
+  bool wait(const std::function<bool(const View&)>& pred, std::chrono::milliseconds timeout,
+            std::chrono::milliseconds every = std::chrono::milliseconds(10)) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     do {
       poll();
       if (pred(view())) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(every);
     } while (std::chrono::steady_clock::now() < end);
     return false;
   }
+  // How long the last command's acknowledgement took from its write, ms (polled every ms).
+  double last_ack_ms() const { return last_ack_ms_; }
 
   // A parameter request, acked by the supervisor: 0 applied, 1 refused, 3 no answer.
   int request(msg::ParamRequest r, std::string* reason) {
@@ -139,11 +142,15 @@ class Station {
     m.id(++next_id_);
     m.source(kName);
     if (!wait_match(w)) return no_answer(reason, "no " + who);
+    const auto sent = std::chrono::steady_clock::now();
     w.write(m);
     const unsigned long long id = m.id();
     std::optional<std::pair<bool, std::string>> answer;
-    wait([&](const View& v) { return (answer = ack(v, id)).has_value(); }, std::chrono::seconds(5));
+    wait([&](const View& v) { return (answer = ack(v, id)).has_value(); }, std::chrono::seconds(5),
+         std::chrono::milliseconds(1));
     if (!answer) return no_answer(reason, "the " + who + " did not answer");
+    last_ack_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
     *reason = answer->second;
     return answer->first ? 0 : 1;
   }
@@ -173,6 +180,7 @@ class Station {
   std::mutex m_;
   View view_;
   unsigned long long next_id_ = 0;
+  double last_ack_ms_ = 0;
 };
 
 const washout::ParamSpec* spec_of(const std::string& name) {
@@ -277,8 +285,15 @@ int do_store(Station& st, const std::string& path, std::ostream& out) {
 
 int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostream& out) {
   std::string reason;
+  const auto start = std::chrono::steady_clock::now();
   const int rc = st.motion(k, &reason);
-  out << (rc == 0 ? std::string(what) : (rc == 1 ? "refused: " : "no answer: ") + reason) << "\n";
+  const double total_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  char timing[96];  // from the write to the platform's acknowledgement, and with the wait for it
+  std::snprintf(timing, sizeof timing, " (acknowledged %.1f ms after sending, %.0f ms in all)",
+                st.last_ack_ms(), total_ms);
+  out << (rc == 0 ? std::string(what) + timing : (rc == 1 ? "refused: " : "no answer: ") + reason)
+      << "\n";
   return rc;
 }
 
