@@ -36,3 +36,9 @@ target_link_libraries(test_security PRIVATE motioncue_service motioncue_test_sup
 add_dependencies(test_security motioncue-console motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-platform motioncue-supervisor motioncue-record)
 gtest_discover_tests(test_security DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+
+add_executable(test_deploy test_deploy.cpp)
+target_link_libraries(test_deploy PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
+add_dependencies(test_deploy motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-platform motioncue-supervisor motioncue-record)
+gtest_discover_tests(test_deploy DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)

@@ -95,6 +95,7 @@ void Args::apply_config_file(const std::string& path) {
       throw UsageError(path + ":" + line + ": " + key + ": must be a single value");
     if (values_.count(o->first)) continue;  // the command line wins
     const std::string v = it->second.Scalar();
+    origins_[o->first] = path + ":" + line + ": " + key;
     if (o->second.is_flag) {
       if (v == "true")
         values_[o->first] = "1";
@@ -117,13 +118,18 @@ std::string Args::get(const std::string& name) const {
   throw UsageError("missing " + name + (o != opts_.end() ? " " + o->second.metavar : ""));
 }
 
+std::string Args::where(const std::string& name) const {
+  const auto it = origins_.find(name);
+  return it != origins_.end() ? it->second : name;
+}
+
 double Args::get_double(const std::string& name) const {
   const std::string s = get(name);
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-    throw UsageError(name + ": '" + s + "' is not a finite number");
+    throw UsageError(where(name) + ": '" + s + "' is not a finite number");
   return v;
 }
 
@@ -133,8 +139,8 @@ long Args::get_int(const std::string& name, long lo, long hi) const {
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
-    throw UsageError(name + ": '" + s + "' is not a whole number in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]");
+    throw UsageError(where(name) + ": '" + s + "' is not a whole number in [" + std::to_string(lo) +
+                     ", " + std::to_string(hi) + "]");
   return v;
 }
 

@@ -29,23 +29,24 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   o.name = name;
   const std::string streams = args.get("--streams");
   if (streams != "best-effort" && streams != "reliable")
-    throw cli::UsageError("--streams: '" + streams + "' is not best-effort or reliable");
+    throw cli::UsageError(args.where("--streams") + ": '" + streams +
+                          "' is not best-effort or reliable");
   o.reliable_streams = streams == "reliable";
   try {
     o.transport = bus::parse_transport(args.get("--transport"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(std::string("--transport: ") + e.what());
+    throw cli::UsageError(args.where("--transport") + ": " + e.what());
   }
   try {
     if (args.has("--discovery-server"))
       o.discovery_servers = bus::parse_servers(args.get("--discovery-server"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(std::string("--discovery-server: ") + e.what());
+    throw cli::UsageError(args.where("--discovery-server") + ": " + e.what());
   }
   try {
     if (args.has("--peers")) o.peers = bus::parse_peers(args.get("--peers"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(std::string("--peers: ") + e.what());
+    throw cli::UsageError(args.where("--peers") + ": " + e.what());
   }
   if ((!o.discovery_servers.empty() || !o.peers.empty()) && o.transport != bus::Transport::kLan)
     throw cli::UsageError("--discovery-server and --peers are for --transport lan");
@@ -90,9 +91,15 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                 "(deploy/security/make-pki.sh) and talk only to authenticated, permitted peers")
         .option("--role", "NAME",
                 "the identity to take from --security's DIR (default: " + default_role(name) + ")");
+    args.flag("--check", "check the options (and --config's file) and exit: 0 when valid");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));
+    if (args.has("--check")) {
+      participant_options(args, name);  // throws a UsageError on what it finds wrong
+      std::printf("%s: options valid\n", name.c_str());
+      return 0;
+    }
     bus::install_shutdown_handlers();
     return run(args);
   } catch (const cli::UsageError& e) {

@@ -38,6 +38,9 @@ class Args {
   double get_double(const std::string& name) const;
   long get_int(const std::string& name, long lo, long hi) const;
   const std::vector<std::string>& rest() const { return rest_; }
+  // How to name an option in an error about its value: "FILE:LINE: key" when the value came
+  // from --config's file, else "--name".
+  std::string where(const std::string& name) const;
   std::string help() const;
 
  private:
@@ -50,6 +53,7 @@ class Args {
   std::vector<std::string> order_;
   std::map<std::string, Opt> opts_;
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::string> origins_;  // option -> "FILE:LINE: key" (from a file)
   std::vector<std::string> rest_;
 };
 

@@ -1,0 +1,11 @@
+# motioncue@supervisor: supervisory control (on the host computer).
+# Every computer of one simulator uses the same domain and transport.
+domain: 7
+transport: lan
+# Without multicast, one of (or both):
+# discovery-server: 192.168.10.1:11811
+# peers: 192.168.10.1,192.168.10.2,192.168.10.3
+# DDS Security (deploy/security/make-pki.sh): this service takes its own role from the directory.
+# security: /etc/motioncue/security
+# pilot: a pilot profile name or file
+# schedule: a schedule file; default the shipped one

@@ -1,0 +1,77 @@
+// The deployment files: the systemd units rendered for a prefix are valid and sandboxed
+// (systemd-analyze verify, and security at most 5), and every example service file is valid.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "run_command.hpp"
+#include "suite_fixture.hpp"
+
+namespace motioncue::test {
+namespace {
+
+const std::string kSource = MOTIONCUE_SOURCE_DIR;
+
+// "→ Overall exposure level for X.service: 1.9 OK": 1.9; -1 when not found.
+double exposure(const std::string& report) {
+  const std::string key = "Overall exposure level for ";
+  const auto at = report.find(key);
+  if (at == std::string::npos) return -1;
+  const auto colon = report.find(": ", at);
+  return colon == std::string::npos ? -1 : std::atof(report.c_str() + colon + 2);
+}
+
+TEST(Deploy, TheUnitsForAPrefixAreValidAndSandboxed) {
+  Suite s(0, "units");
+  // A prefix whose bin/ holds the built executables, as install.sh would make it.
+  const std::string prefix = s.dir() + "/prefix", units = s.dir() + "/units";
+  ASSERT_EQ(run_command("mkdir -p " + prefix + "/bin && ln -s " + bin("motioncue-platform") + " " +
+                        prefix + "/bin/")
+                .exit_code,
+            0);
+  const CommandResult r =
+      run_command(kSource + "/deploy/systemd/render.sh " + prefix + " " + units);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The template as one of its instances.
+  ASSERT_EQ(
+      run_command("cp " + units + "/motioncue@.service " + units + "/motioncue@platform.service")
+          .exit_code,
+      0);
+  const std::string text = run_command("cat " + units + "/motioncue@platform.service").output;
+  EXPECT_NE(text.find("ExecStart=" + prefix + "/bin/motioncue-%i"), std::string::npos) << text;
+  EXPECT_EQ(text.find("@PREFIX@"), std::string::npos) << text;
+  EXPECT_NE(text.find("User=motioncue"), std::string::npos);
+  EXPECT_NE(text.find("StateDirectory=motioncue"), std::string::npos);
+
+  for (const std::string unit :
+       {"motioncue@platform.service", "motioncue-discovery-server.service"}) {
+    const CommandResult v = run_command("systemd-analyze verify " + units + "/" + unit);
+    EXPECT_EQ(v.exit_code, 0) << unit << ":\n" << v.output;
+    const CommandResult sec =
+        run_command("systemd-analyze security --offline=yes --no-pager " + units + "/" + unit);
+    const double level = exposure(sec.output);
+    EXPECT_GE(level, 0) << sec.output;
+    EXPECT_LE(level, 5.0) << unit << ":\n" << sec.output;
+  }
+}
+
+TEST(Deploy, EveryExampleServiceFileIsValid) {
+  for (const std::string svc :
+       {"flight", "washout", "actuators", "platform", "supervisor", "record"}) {
+    const CommandResult r = run_command(bin("motioncue-" + svc) + " --config " + kSource +
+                                        "/deploy/etc/" + svc + ".yaml --check");
+    EXPECT_EQ(r.exit_code, 0) << svc << ": " << r.output;
+  }
+  // And --check finds what is wrong in a file, by file, line and key.
+  Suite s(0, "bad_example");
+  const std::string bad = s.dir() + "/platform.yaml";
+  ASSERT_EQ(run_command("printf 'domain: 7\\ntransport: lna\\n' > " + bad).exit_code, 0);
+  const CommandResult r = run_command(bin("motioncue-platform") + " --config " + bad + " --check");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(bad + ":2: transport: transport 'lna' is not udp, shm or lan"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace motioncue::test
