@@ -44,9 +44,9 @@ int run(cli::Args& args) {
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(
-      kName,
-      {{"platform poses (motioncue-washout)", [&] { return pose_in.matched(); }},
-       {"actuator-command readers (motioncue-platform)", [&] { return cmd_out.matched(); }}});
+      kName, {{"platform poses (motioncue-washout)", "washout", [&] { return pose_in.matched(); }},
+              {"actuator-command readers (motioncue-platform)", "platform",
+               [&] { return cmd_out.matched(); }}});
   bus::wait_for_stop();
   pose_in.stop();
 

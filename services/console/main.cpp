@@ -47,6 +47,8 @@ struct View {
   msg::FlightPhase phase;
   bool have_targets = false, have_status = false, have_supervisor = false, have_platform = false,
        have_phase = false;
+  // The services this console has no DDS match with (but the platform: NO PLATFORM says it).
+  std::string unseen;
 };
 
 class Station {
@@ -80,6 +82,11 @@ class Station {
     while (platform_.take(ps)) view_.platform = ps, view_.have_platform = true;
     msg::FlightPhase f;
     while (phase_.take(f)) view_.phase = f, view_.have_phase = true;
+    view_.unseen.clear();
+    for (const auto& [who, matched] : {std::pair<const char*, int>{"flight", phase_.matched()},
+                                       {"washout", status_.matched()},
+                                       {"supervisor", supervisor_.matched()}})
+      if (matched == 0) view_.unseen += (view_.unseen.empty() ? "" : ", ") + std::string(who);
   }
   View view() {
     std::lock_guard<std::mutex> lk(m_);
@@ -214,6 +221,14 @@ std::string status_line(const View& v) {
   } else {
     s += v.have_status ? " | parameters in effect" : " | no washout";
   }
+  // Who cannot see whom (discovery): this console, and each service by its own status.
+  if (!v.unseen.empty()) s += " | CANNOT SEE " + v.unseen;
+  const auto peer_unseen = [&](const char* who, const std::string& unseen) {
+    if (!unseen.empty()) s += std::string(" | ") + who + " cannot see " + unseen;
+  };
+  if (v.have_platform) peer_unseen("platform", service::text_of(v.platform.unseen()));
+  if (v.have_phase) peer_unseen("flight", v.phase.unseen());
+  if (v.have_status) peer_unseen("washout", v.status.unseen());
   return s;
 }
 

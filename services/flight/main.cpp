@@ -66,7 +66,7 @@ int run(cli::Args& args) {
       part, bus::topic::kFlightCommand, "command", /*listen=*/true);
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
-  service::MatchWatch seen(kName, {{"aircraft-motion readers (motioncue-washout)",
+  service::MatchWatch seen(kName, {{"aircraft-motion readers (motioncue-washout)", "washout",
                                     [&] { return motion_out.matched(); }}});
 
   service::raise_loop_priority(args, kName, service::kFlightPriority);
@@ -135,6 +135,7 @@ int run(cli::Args& args) {
   std::int64_t deadline = bus::monotonic_ns();
   std::size_t k = 0;
   bool first = true;
+  std::uint32_t was_unseen = 0;
   while (!bus::stop_requested()) {
     if (k == samples.size()) {
       if (!repeat) break;
@@ -187,13 +188,16 @@ int run(cli::Args& args) {
     m.altitude_m(info.altitude);
     motion_out.write(m);
     longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - now);
-    if (first || acked || s.on_ground != phase.on_ground() || s.touchdown != phase.touchdown() ||
-        s.turbulence != phase.turbulence_level()) {
+    const std::uint32_t unseen = seen.missing();
+    if (first || acked || unseen != was_unseen || s.on_ground != phase.on_ground() ||
+        s.touchdown != phase.touchdown() || s.turbulence != phase.turbulence_level()) {
       phase.header() = m.header();
       phase.on_ground(s.on_ground);
       phase.touchdown(s.touchdown);
       phase.turbulence_level(s.turbulence);
       phase.frozen(freeze.frozen());
+      if (unseen != was_unseen) phase.unseen(seen.peers(unseen));
+      was_unseen = unseen;
       const std::int64_t before = bus::monotonic_ns();
       phase_out.write(phase);
       longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - before);

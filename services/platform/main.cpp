@@ -130,8 +130,8 @@ int run(cli::Args& args) {
   if (args.has("--engage") && !stop_pressed()) base.engage();
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
-  service::MatchWatch seen(
-      kName, {{"actuator commands (motioncue-actuators)", [&] { return cmd_in.matched(); }}});
+  service::MatchWatch seen(kName, {{"actuator commands (motioncue-actuators)", "actuators",
+                                    [&] { return cmd_in.matched(); }}});
 
   // What the servo loop has to say, this thread prints: the loop itself never writes to a
   // terminal or a file (a flood of commands printed from it slowed it from 970 ticks/s to 706).
@@ -165,6 +165,7 @@ int run(cli::Args& args) {
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
   platform::Mode last_mode = base.status().mode;
   bool stop_was_pressed = false;
+  std::uint32_t unseen_mask = 0;
   std::int64_t deadline = bus::monotonic_ns();
   std::int64_t last_now = deadline;
   while (!bus::stop_requested()) {
@@ -257,6 +258,10 @@ int run(cli::Args& args) {
     last_state_tick = tick;  // 4
     service::fill_state(st, bs, base.achieved_pose());
     st.local_stop(pressed);
+    if (const std::uint32_t m = seen.missing(); m != unseen_mask) {  // rare: text made anew
+      unseen_mask = m;
+      service::set_text(st.unseen(), seen.peers(m));
+    }
     st.tick(tick);
     st.commands_received(received);
     st.header().seq(++seq);

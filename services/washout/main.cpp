@@ -114,14 +114,16 @@ int run(cli::Args& args) {
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(
-      kName, {{"aircraft motion (motioncue-flight)", [&] { return motion_in.matched(); }},
-              {"platform-pose readers (motioncue-actuators)", [&] { return pose_out.matched(); }}});
+      kName, {{"aircraft motion (motioncue-flight)", "flight", [&] { return motion_in.matched(); }},
+              {"platform-pose readers (motioncue-actuators)", "actuators",
+               [&] { return pose_out.matched(); }}});
 
   msg::ParamTargets targets;
   msg::ParamStatus status;
   washout::WashoutParams target = initial.params, effective = initial.params, moved;
   std::vector<std::size_t> limited;
   bool was_limiting = true;
+  std::uint32_t was_unseen = 0;
   unsigned long long resets_seen = 0;
   std::int64_t next_status_ns = 0;
   while (!bus::stop_requested()) {
@@ -159,7 +161,10 @@ int run(cli::Args& args) {
     // 3. Parameter status.
     const std::int64_t now = bus::monotonic_ns();
     const bool limiting = !limited.empty();
-    if (status_due || limiting != was_limiting || now >= next_status_ns) {
+    const std::uint32_t unseen = seen.missing();
+    if (status_due || limiting != was_limiting || unseen != was_unseen || now >= next_status_ns) {
+      was_unseen = unseen;
+      status.unseen(seen.peers(unseen));
       status.header().seq(status.header().seq() + 1);
       status.header().sample_time_s(t_last.load(std::memory_order_relaxed));
       status.header().stamp_ns(now);

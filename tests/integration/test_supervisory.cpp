@@ -216,6 +216,26 @@ TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
       << st.output;
 }
 
+// Discovery trouble on the status line: the console names the services it cannot see, and each
+// service's status names the peers it cannot see, until they appear.
+TEST(Console, ShowsWhoCannotSeeWhom) {
+  Suite s(47, "unseen");
+  s.start_ready("platform", {});
+  EXPECT_TRUE(status_shows(47, "CANNOT SEE flight, washout, supervisor"));
+  EXPECT_TRUE(status_shows(47, "| platform cannot see actuators")) << "the platform's own status";
+  s.start_ready("actuators", {});
+  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  std::string line;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  do {
+    line = run_command(console(47, "status")).output;
+  } while (line.find("platform cannot see") != std::string::npos &&
+           std::chrono::steady_clock::now() < end);
+  EXPECT_EQ(line.find("platform cannot see"), std::string::npos) << line;
+  EXPECT_NE(line.find("CANNOT SEE flight, washout"), std::string::npos) << line;
+  EXPECT_EQ(line.find("supervisor"), std::string::npos) << line;
+}
+
 // What the flight publishes and what the platform does, every sample as it arrives (on the
 // readers' threads: nothing is lost while the test waits for a console command).
 class CueWatch {

@@ -1,6 +1,8 @@
 #include "motioncue/service/match_watch.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 
 #include "motioncue/service/service.hpp"
 
@@ -9,6 +11,7 @@ namespace motioncue::service {
 MatchWatch::MatchWatch(std::string name, std::vector<Need> needs,
                        std::chrono::milliseconds patience, std::chrono::milliseconds repeat)
     : name_(std::move(name)), needs_(std::move(needs)), patience_(patience), repeat_(repeat) {
+  if (needs_.size() > 32) throw std::invalid_argument("MatchWatch: at most 32 needs");
   thread_ = std::thread([this] { run(); });
 }
 
@@ -19,6 +22,18 @@ MatchWatch::~MatchWatch() {
   }
   cv_.notify_all();
   thread_.join();
+}
+
+std::string MatchWatch::peers(std::uint32_t mask) const {
+  std::vector<std::string> seen;
+  std::string out;
+  for (std::size_t i = 0; i < needs_.size(); ++i) {
+    const std::string& p = needs_[i].peer;
+    if ((mask & (1u << i)) == 0 || std::find(seen.begin(), seen.end(), p) != seen.end()) continue;
+    seen.push_back(p);
+    out += (out.empty() ? "" : ", ") + p;
+  }
+  return out;
 }
 
 void MatchWatch::run() {
@@ -41,6 +56,7 @@ void MatchWatch::run() {
           std::fflush(stdout);
         }
         s = State{};
+        missing_.fetch_and(~(1u << i), std::memory_order_relaxed);
         continue;
       }
       if (!s.missing) {
@@ -57,6 +73,7 @@ void MatchWatch::run() {
         std::fflush(stdout);
         s.reported = true;
         s.said = now;
+        missing_.fetch_or(1u << i, std::memory_order_relaxed);
       }
     }
   }

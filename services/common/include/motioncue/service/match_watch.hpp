@@ -4,10 +4,14 @@
 // that has had no DDS match for `patience` is reported, and again every `repeat` until it
 // matches; then once more, that it is seen again. Its own thread at normal priority checks
 // four times a second (a check reads Fast DDS's matched status: no lock of the sample path).
+// What it reports missing is also there for the service's status topic (missing(): an atomic,
+// for a real-time loop too).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -20,6 +24,7 @@ class MatchWatch {
  public:
   struct Need {
     std::string what;              // e.g. "actuator commands (motioncue-actuators)"
+    std::string peer;              // e.g. "actuators": for the status topic
     std::function<int()> matched;  // the endpoint's matched count
   };
   MatchWatch(std::string name, std::vector<Need> needs,
@@ -28,6 +33,11 @@ class MatchWatch {
   ~MatchWatch();
   MatchWatch(const MatchWatch&) = delete;
   MatchWatch& operator=(const MatchWatch&) = delete;
+
+  // Bit i: need i is reported missing now (no match for `patience`).
+  std::uint32_t missing() const { return missing_.load(std::memory_order_relaxed); }
+  // The peers of the needs in `mask`, "washout, actuators" ("" for none); the same peer once.
+  std::string peers(std::uint32_t mask) const;
 
  private:
   void run();
@@ -38,6 +48,7 @@ class MatchWatch {
   std::mutex m_;
   std::condition_variable cv_;
   bool stop_ = false;
+  std::atomic<std::uint32_t> missing_{0};
   std::thread thread_;
 };
 
