@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <thread>
 
 #include "config_files.hpp"
 #include "csv_table.hpp"
@@ -52,6 +53,18 @@ class Computers {
     for (const char* r : {"host", "motion", "instructor", "sw"}) sh("ip netns del " + ns(r));
   }
   bool ok() const { return ok_; }
+  // Computer c's cable to the switch, unplugged (false) or plugged back.
+  bool link(int c, bool up) {
+    return sh("ip -n " + ns("sw") + " link set mc" + tag_ + "p" + std::to_string(c) +
+              (up ? " up" : " down"));
+  }
+  // A command line that runs `script` on computer c as shell() does, for run_command.
+  std::string command(int c, const std::string& script) const {
+    std::string line;
+    for (const std::string& w : shell(c, script))
+      line += (line.empty() ? "" : " ") + ("'" + w + "'");
+    return line;
+  }
   const std::string& error() const { return error_; }
   std::string ns(const std::string& role) const { return "mc" + tag_ + role; }
 
@@ -187,6 +200,72 @@ TEST(Computers, WithoutMulticastADiscoveryServerConnectsThem) {
                      "fast-discovery-server -i 0 -l " + std::string(Computers::kAddress[0]) +
                          " -p 11811 > " + s.dir() + "/server.log 2>&1 & "),
                  s);
+}
+
+// The motion computer's cable pulled for 3 s while the base is engaged: the base faults and
+// settles; once it is back, the instructor's console (on its own computer) resets the fault,
+// engages again and the base follows; its emergency stop, across the network, is obeyed.
+TEST(Computers, ALinkCutFaultsTheBaseAndTheInstructorResumesAfterIt) {
+  REQUIRE_ROOT();
+  Computers pcs(true);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_linkcut");
+  const std::string d = s.dir() + "/";
+  s.start_program(
+      pcs.shell(
+          0, program("supervisor", "", "--params " + washout_config("AW4G"), d + "supervisor.log") +
+                 " & " +
+                 program("flight", "", "--repeat --scenario " + s.periodic_scenario(),
+                         d + "flight.log") +
+                 " & wait"),
+      "host");
+  s.start_program(pcs.shell(1, program("platform", "", "", d + "platform.log") + " & " +
+                                   program("actuators", "", "", d + "actuators.log") + " & " +
+                                   program("washout", "", "--params " + washout_config("AW4G"),
+                                           d + "washout.log") +
+                                   " & wait"),
+                  "motion");
+  const auto console = [&](const std::string& words) {
+    return run_command(
+        pcs.command(2, bin("motioncue-console") + " --transport lan --domain 43 " + words));
+  };
+  const auto status_shows = [&](const std::string& text, int seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+    std::string line;
+    do {
+      line = console("status").output;
+      if (line.find(text) != std::string::npos) return std::string();
+    } while (std::chrono::steady_clock::now() < end);
+    return "never '" + text + "'; last: " + line;
+  };
+
+  // The chain flowing (the platform has seen the actuators), then engaged from the instructor's.
+  ASSERT_EQ(status_shows("parameters in effect", 60), "");
+  const CommandResult engage = console("engage");
+  ASSERT_EQ(engage.exit_code, 0) << engage.output;
+  ASSERT_EQ(status_shows("MOTION ENGAGED", 30), "");
+
+  ASSERT_TRUE(pcs.link(1, false)) << pcs.error();
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the cut itself
+  ASSERT_TRUE(pcs.link(1, true)) << pcs.error();
+  EXPECT_EQ(status_shows("MOTION FAULT (actuator commands stopped)", 30), "")
+      << "the base did not fault on the cut";
+  // Settled to park before the fault can be reset.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  CommandResult reset;
+  do {
+    reset = console("reset");
+  } while (reset.exit_code != 0 && std::chrono::steady_clock::now() < end);
+  ASSERT_EQ(reset.exit_code, 0) << reset.output;
+  const CommandResult again = console("engage");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  ASSERT_EQ(status_shows("MOTION ENGAGED", 30), "") << "did not resume";
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // following: no new fault
+  EXPECT_EQ(status_shows("MOTION ENGAGED", 1), "") << "faulted again after resuming";
+
+  const CommandResult stop = console("estop");
+  EXPECT_EQ(stop.exit_code, 0) << stop.output;
+  EXPECT_NE(stop.output.find("MOTION STOPPED"), std::string::npos) << stop.output;
 }
 
 }  // namespace
