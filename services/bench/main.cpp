@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -73,7 +75,9 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     common_all.insert(common_all.end(), {"--security", args.get("--security")});
   std::vector<std::unique_ptr<service::Child>> procs;
   const char* names[3] = {"platform", "actuators", "washout"};
+  const bool remote = args.has("--remote");  // they run on another computer: not started here
   for (const char* svc : names) {
+    if (remote) break;
     std::vector<std::string> argv{bin + "/motioncue-" + svc};
     argv.insert(argv.end(), common_all.begin(), common_all.end());
     if (std::string(svc) == "platform") argv.push_back("--engage");
@@ -92,6 +96,9 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   po.transport = bus::parse_transport(transport);
   po.qos_file = args.get("--qos");
   po.reliable_streams = args.get("--streams") == "reliable";
+  if (args.has("--peers")) po.peers = bus::parse_peers(args.get("--peers"));
+  if (args.has("--discovery-server"))
+    po.discovery_servers = bus::parse_servers(args.get("--discovery-server"));
   if (args.has("--security")) {  // the bench's own identity (make-pki.sh makes it)
     po.security_dir = args.get("--security");
     po.role = args.has("--role") ? args.get("--role") : "bench";
@@ -99,20 +106,35 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   bus::Participant part(po);
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
       part, bus::topic::kAircraftMotion, part.stream_profile());
+  // Each platform state as it arrives (on the reader's thread, so its arrival time is exact):
+  // the latency of every command it took, and the round trip, on this computer's clock alone,
+  // from a sample's write here to the arrival here of the first state that took the command made
+  // from it (which includes the wait for that state: up to one state period, 1 ms at
+  // --state-rate 1000).
+  std::mutex m_lat;
+  std::map<unsigned long long, double> latency_us, round_trip_us;  // by command seq
+  std::atomic<bool> measuring{false};
+  std::atomic<int> mode{0};
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
-      part, bus::topic::kPlatformState, part.stream_profile());
+      part, bus::topic::kPlatformState, part.stream_profile(), [&](const msg::PlatformState& x) {
+        const std::int64_t now = bus::monotonic_ns();
+        mode = x.mode();
+        if (!measuring) return;
+        std::lock_guard<std::mutex> lk(m_lat);
+        note_latencies(x, latency_us);
+        if (x.taken_count() > 0 && x.header().origin_stamp_ns() > 0)
+          round_trip_us.emplace(x.command_seq(),
+                                static_cast<double>(now - x.header().origin_stamp_ns()) / 1e3);
+      });
   const std::int64_t give_up = bus::monotonic_ns() + 20'000'000'000;
   while (out.matched() < 1 || state.matched() < 1) {
     if (bus::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   }
   // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
-  msg::PlatformState st;
-  while (st.mode() != 2 && bus::monotonic_ns() < give_up) {
-    while (state.take(st)) {
-    }
+  while (mode != 2 && bus::monotonic_ns() < give_up)
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
-  }
+  measuring = true;
 
   // Load: CPU hogs at normal priority for the measurement, stopped with it.
   std::vector<std::unique_ptr<service::Child>> hogs;
@@ -123,7 +145,6 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   const offline::Track track = offline::make_scenario("uncoordinated-roll", rate);
   const auto period = static_cast<std::int64_t>(1e9 / rate);
   const auto n = static_cast<std::size_t>(seconds * rate);
-  std::map<unsigned long long, double> latency_us;  // by command seq: each command once
   std::vector<ProcUse> use0;
   for (auto& p : procs) use0.push_back(proc_use(p->pid()));
   msg::AircraftMotion m;
@@ -142,23 +163,32 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
       m.body_rate()[i] = s.w[static_cast<Eigen::Index>(i)];
     }
     out.write(m);
-    while (state.take(st)) note_latencies(st, latency_us);
     deadline += period;
   }
   const double wall = static_cast<double>(bus::monotonic_ns() - t_start) / 1e9;
   bus::sleep_until_ns(bus::monotonic_ns() + 50'000'000);
-  while (state.take(st)) note_latencies(st, latency_us);
+  state.stop();  // no more notes: the maps are this thread's now
 
-  std::vector<double> v;
+  std::vector<double> v, rt;
   for (const auto& [seq, us] : latency_us) v.push_back(us);
+  for (const auto& [seq, us] : round_trip_us) rt.push_back(us);
   std::printf(
       "%s over %s, %s streams%s: %zu samples at %.0f Hz, %zu commands seen at the platform\n",
-      kName, transport == "udp" ? "UDP loopback" : "shared memory", args.get("--streams").c_str(),
-      args.has("--security") ? ", DDS Security" : "", n, rate, v.size());
-  std::printf("  latency  p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n",
-              percentile(v, 50), percentile(v, 99), percentile(v, 99.9),
-              v.empty() ? NAN : *std::max_element(v.begin(), v.end()));
-  for (std::size_t i = 0; i < procs.size(); ++i) {
+      kName,
+      transport == "udp"   ? "UDP loopback"
+      : transport == "shm" ? "shared memory"
+                           : "the network (a split deployment)",
+      args.get("--streams").c_str(), args.has("--security") ? ", DDS Security" : "", n, rate,
+      v.size());
+  const auto line = [](const char* what, const std::vector<double>& x) {
+    std::printf("  %-10s p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n", what,
+                percentile(x, 50), percentile(x, 99), percentile(x, 99.9),
+                x.empty() ? NAN : *std::max_element(x.begin(), x.end()));
+  };
+  // One way (the platform's clock minus this one's): meaningful only on one computer.
+  if (!remote) line("latency", v);
+  line("round trip", rt);
+  for (std::size_t i = 0; i < procs.size() && !remote; ++i) {
     const ProcUse u = proc_use(procs[i]->pid());
     std::printf("  motioncue-%-10s resident %5.1f MB   cpu %5.2f %% of a core\n", names[i],
                 u.rss_mb, 100.0 * (u.cpu_s - use0[i].cpu_s) / wall);
@@ -171,6 +201,10 @@ int run(cli::Args& args) {
   if (!(seconds > 0) || !(rate > 0)) throw cli::UsageError("--seconds and --rate must be > 0");
   const int domain = static_cast<int>(args.get_int("--domain", 0, 100));
   const std::string which = args.get("--transports");
+  if (args.has("--remote")) {
+    run_transport(args, "lan", domain, seconds, rate);
+    return 0;
+  }
   if (which == "udp" || which == "both") run_transport(args, "udp", domain, seconds, rate);
   if (which == "shm" || which == "both") run_transport(args, "shm", domain + 1, seconds, rate);
   return 0;
@@ -186,7 +220,11 @@ int main(int argc, char** argv) {
             .option("--rate", "HZ", "aircraft sample rate", "500")
             .option("--transports", "udp|shm|both", "which transports to measure", "both")
             .flag("--realtime", "the services and the bench's own loop real-time (root)")
-            .option("--hogs", "N", "CPU hogs (normal priority) running while it measures", "0");
+            .option("--hogs", "N", "CPU hogs (normal priority) running while it measures", "0")
+            .flag("--remote",
+                  "a split deployment: the washout, actuators and platform (engaged, "
+                  "--state-rate 1000 for a fine round trip) already run on another computer on "
+                  "--domain; over the lan transport, the round trip only (no shared clock)");
       },
       run);
 }

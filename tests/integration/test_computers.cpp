@@ -268,5 +268,36 @@ TEST(Computers, ALinkCutFaultsTheBaseAndTheInstructorResumesAfterIt) {
   EXPECT_NE(stop.output.find("MOTION STOPPED"), std::string::npos) << stop.output;
 }
 
+// motioncue-bench across two computers: the chain on the motion computer, the bench (the flight
+// model) on the host, the round trip timed on the host's clock alone. (A figure, not a bound:
+// the test asserts only that it was measured on most samples.)
+TEST(Computers, TheBenchMeasuresASplitDeploymentByItsRoundTrip) {
+  REQUIRE_ROOT();
+  Computers pcs(true);
+  ASSERT_TRUE(pcs.ok()) << pcs.error();
+  Suite s(43, "computers_bench");
+  const std::string d = s.dir() + "/";
+  s.start_program(
+      pcs.shell(1, program("platform", "", "--engage --state-rate 1000", d + "platform.log") +
+                       " & " + program("actuators", "", "", d + "actuators.log") + " & " +
+                       program("washout", "", "", d + "washout.log") + " & wait"),
+      "motion");
+  const CommandResult r = run_command(
+      pcs.command(0, bin("motioncue-bench") + " --remote --domain 43 --seconds 6 --rate 500"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  unsigned long samples = 0, seen = 0;
+  const auto at = r.output.find("best-effort streams: ");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + at, "best-effort streams: %lu samples at 500 Hz, %lu",
+                        &samples, &seen),
+            2)
+      << r.output;
+  EXPECT_EQ(samples, 3000u);
+  EXPECT_GT(seen, 2700u) << r.output;
+  EXPECT_NE(r.output.find("round trip p50"), std::string::npos) << r.output;
+  std::printf("%s", r.output.c_str());  // the figure, in the test log
+  EXPECT_EQ(r.output.find("  latency"), std::string::npos) << "no one-way figure across clocks";
+}
+
 }  // namespace
 }  // namespace motioncue::test
