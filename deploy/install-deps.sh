@@ -10,6 +10,8 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev    # tests and benchmarks
   clang-format tmux procps                                 # formatting, console tests, ps
   libxml2-utils                                            # xmllint: the QoS XML is checked
+  openssl                                                  # deploy/security/make-pki.sh
+  systemd iproute2 util-linux                              # unit checks, namespaces as computers
 )
 
 missing=()
