@@ -252,6 +252,15 @@ int run(cli::Args& args) {
     last_now = now;
     const platform::BaseStatus& bs = base.step(gap > geometry.command_timeout ? gap : dt);  // 3
     const bool mode_changed = bs.mode != last_mode;
+    if (mode_changed) {  // said by the logger thread, with the fault's reason
+      LogLine line;
+      std::snprintf(line.text.data(), line.text.size(), "%s: %s -> %s%s%.100s%s", kName,
+                    platform::mode_name(last_mode), platform::mode_name(bs.mode),
+                    bs.mode == platform::Mode::kFault ? " (" : "",
+                    bs.mode == platform::Mode::kFault ? bs.fault.c_str() : "",
+                    bs.mode == platform::Mode::kFault ? ")" : "");
+      if (!log_box.try_put(line)) ++log_dropped;
+    }
     last_mode = bs.mode;
     if (!(acked || mode_changed || stopped_locally || tick - last_state_tick >= state_ticks))
       continue;

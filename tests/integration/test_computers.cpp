@@ -98,10 +98,13 @@ class Computers {
 #define REQUIRE_ROOT() \
   if (::geteuid() != 0) GTEST_SKIP() << "needs root: network namespaces stand for the computers"
 
+// A service on a computer, as deployed: the loop services real-time (the tests run as root),
+// without which a busy CI machine starves them and the base faults.
 std::string program(const std::string& svc, const std::string& discovery, const std::string& extra,
                     const std::string& log) {
-  return bin("motioncue-" + svc) + " --transport lan --domain 43 " + discovery + " " + extra +
-         " > " + log + " 2>&1";
+  const bool loop = svc == "flight" || svc == "washout" || svc == "actuators" || svc == "platform";
+  return bin("motioncue-" + svc) + " --transport lan --domain 43 " + discovery + " " +
+         (loop ? "--realtime " : "") + extra + " > " + log + " 2>&1";
 }
 
 struct Recorded {
@@ -109,9 +112,11 @@ struct Recorded {
 };
 
 // Flies the periodic track across the three computers for `seconds`, the recorder on the
-// instructor's, and returns what it recorded.
+// instructor's, and returns what it recorded. With `console`, the console on the instructor's
+// computer engages the base (retried while discovery is young) and, at the end, stops it;
+// without, the base engages itself (for a network on which nothing is to be seen).
 Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seconds,
-             const std::string& server_script = "") {
+             const std::string& server_script = "", bool console = true) {
   const std::string d = s.dir() + "/";
   const std::string scenario = s.periodic_scenario();
   Child& host = s.start_program(
@@ -124,17 +129,31 @@ Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seco
                  " & wait"),
       "host");
   Child& motion = s.start_program(
-      pcs.shell(1, program("platform", discovery, "--engage", d + "platform.log") + " & " +
-                       program("actuators", discovery, "", d + "actuators.log") + " & " +
+      pcs.shell(1, program("platform", discovery, console ? "" : "--engage", d + "platform.log") +
+                       " & " + program("actuators", discovery, "", d + "actuators.log") + " & " +
                        program("washout", discovery, "--params " + washout_config("AW4G"),
                                d + "washout.log") +
                        " & wait"),
       "motion");
+  const std::string console_cmd =
+      bin("motioncue-console") + " --transport lan --domain 43 " + discovery + " ";
+  // Engaged from the instructor's computer: up to 20 tries (each waits up to 5 s for the
+  // platform), then the recording.
   Child& rec = s.start_program(
-      pcs.shell(2, "exec " + bin("motioncue-record") + " --transport lan --domain 43 " + discovery +
-                       " --out " + d + "rec --duration " + std::to_string(seconds)),
+      pcs.shell(2, (console ? "for i in $(seq 20); do " + console_cmd + "engage && break; done; "
+                            : std::string()) +
+                       "exec " + bin("motioncue-record") + " --transport lan --domain 43 " +
+                       discovery + " --out " + d + "rec --duration " + std::to_string(seconds)),
       "instructor");
-  EXPECT_TRUE(rec.wait_exit(std::chrono::seconds(static_cast<int>(seconds) + 30))) << rec.output();
+  EXPECT_TRUE(rec.wait_exit(std::chrono::seconds(static_cast<int>(seconds) + 60))) << rec.output();
+  if (console) {
+    const CommandResult stop = run_command(pcs.command(2, console_cmd + "estop"));
+    EXPECT_EQ(stop.exit_code, 0) << stop.output;
+    EXPECT_NE(stop.output.find("MOTION STOPPED"), std::string::npos) << stop.output;
+    EXPECT_NE(rec.output().find("engaging"), std::string::npos)
+        << "the console did not engage the base:\n"
+        << rec.output();
+  }
   host.kill9();
   motion.kill9();
   Recorded r;
@@ -170,7 +189,7 @@ TEST(Computers, WithoutMulticastNothingFlowsUnlessDiscoveryIsConfigured) {
   Computers pcs(false);
   ASSERT_TRUE(pcs.ok()) << pcs.error();
   Suite s(43, "computers_silent");
-  const Recorded r = fly(s, pcs, "", 6);
+  const Recorded r = fly(s, pcs, "", 6, "", /*console=*/false);
   EXPECT_EQ(r.motion, 0u) << "multicast was not off: this test would prove nothing";
   EXPECT_EQ(r.engaged_states, 0u);
   // And the services say so, rather than run on talking to nobody.
