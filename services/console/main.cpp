@@ -161,9 +161,11 @@ class Station {
     *reason = answer->second;
     return answer->first ? 0 : 1;
   }
+  // Up to 10 s: discovery with DDS Security (an authentication handshake with each peer) on a
+  // busy computer took more than 5.
   template <class W>
   bool wait_match(W& w) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (w.matched() < 1) {
       if (std::chrono::steady_clock::now() > end) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -32,18 +32,6 @@ std::string console(const Suite& s, const std::string& security, const std::stri
          (security.empty() ? "" : "--security " + security + " ") + words;
 }
 
-// Until the console (with these credentials) shows `text` in its status line, or the timeout.
-bool status_shows(const Suite& s, const std::string& security, const std::string& text,
-                  std::chrono::seconds timeout = std::chrono::seconds(30)) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (run_command(console(s, security, "status")).output.find(text) != std::string::npos)
-      return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  return false;
-}
-
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -155,7 +143,8 @@ TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing)
 
   const CommandResult engage = run_command(console(s, pki, "engage"));
   EXPECT_EQ(engage.exit_code, 0) << engage.output;
-  ASSERT_TRUE(status_shows(s, pki, "MOTION ENGAGED")) << "logs in " << s.dir();
+  ASSERT_TRUE(platform.wait_for("ENGAGING -> ENGAGED", std::chrono::seconds(30)))
+      << "logs in " << s.dir();
   const CommandResult set = run_command(console(s, pki, "set sway_roll.W3 60"));
   EXPECT_EQ(set.exit_code, 0) << set.output;
 
@@ -166,8 +155,9 @@ TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing)
   }
   EXPECT_EQ(intruder.matches(), 0) << "a participant without credentials matched";
   EXPECT_EQ(intruder.samples(), 0u) << "a participant without credentials read samples";
-  EXPECT_TRUE(status_shows(s, pki, "MOTION ENGAGED", std::chrono::seconds(5)))
-      << "the base did not stay engaged under the intruder's emergency stops";
+  EXPECT_EQ(platform.output().find("ENGAGED ->"), std::string::npos)
+      << "the base did not stay engaged under the intruder's emergency stops:\n"
+      << platform.output();
 
   const CommandResult park = run_command(console(s, pki, "park"));
   EXPECT_EQ(park.exit_code, 0) << park.output;
@@ -200,7 +190,8 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
   const std::string pki = make_pki(s);
   s.security(pki);
   Child& platform = s.start_ready("platform", {"--engage"});
-  ASSERT_TRUE(status_shows(s, pki, "MOTION ENGAGED")) << platform.output();
+  ASSERT_TRUE(platform.wait_for("ENGAGING -> ENGAGED", std::chrono::seconds(30)))
+      << platform.output();
 
   const CommandResult own = run_command(console(s, pki, "--role recorder estop"));
   EXPECT_EQ(own.exit_code, 1) << own.output;
@@ -224,9 +215,10 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
   EXPECT_EQ(forged_stop.exit_code, 3) << forged_stop.output;
   EXPECT_NE(forged_stop.output.find("no platform"), std::string::npos) << forged_stop.output;
 
-  EXPECT_TRUE(status_shows(s, pki, "MOTION ENGAGED", std::chrono::seconds(5)))
-      << "the base obeyed the recorder";
   EXPECT_EQ(platform.output().find("motion command"), std::string::npos) << platform.output();
+  EXPECT_EQ(platform.output().find("ENGAGED ->"), std::string::npos)
+      << "the base obeyed the recorder:\n"
+      << platform.output();
 
   const CommandResult stop = run_command(console(s, pki, "estop"));
   EXPECT_EQ(stop.exit_code, 0) << stop.output;

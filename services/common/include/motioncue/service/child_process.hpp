@@ -63,11 +63,18 @@ class Child {
     }
     return false;
   }
+  // Whether it still runs. When it has ended, what is left of its process group (a shell's
+  // background jobs) is killed before it is reaped: until then its zombie holds the group's id,
+  // so the signal cannot reach anyone else's processes.
   bool running() {
     if (pid_ <= 0 || reaped_) return false;
+    siginfo_t info{};
+    if (::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+        info.si_pid != pid_)
+      return true;
+    ::kill(-pid_, SIGKILL);
     int status = 0;
-    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) record(status);
+    if (::waitpid(pid_, &status, 0) == pid_) record(status);
     return !reaped_;
   }
   // Waits for the process to end by itself; false on timeout.
@@ -79,10 +86,11 @@ class Child {
     }
     return true;
   }
-  // SIGTERM, then SIGKILL if it has not ended within `grace`. Returns its exit code (-1 if
-  // killed by a signal).
+  // SIGTERM to its whole process group (a shell's background jobs too), then SIGKILL to the
+  // group if the process has not ended within `grace`. Returns its exit code (-1 if killed by a
+  // signal).
   int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
-    if (running()) ::kill(pid_, SIGTERM);
+    if (running()) ::kill(-pid_, SIGTERM);
     if (!wait_exit(grace)) kill9();
     return exit_code_;
   }
