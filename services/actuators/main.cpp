@@ -33,7 +33,7 @@ int run(cli::Args& args) {
   service::StepGuard step_guard(dt_nominal);
   bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
       part, bus::topic::kPlatformPose, part.stream_profile(), [&](const msg::PlatformPose& pose) {
-        const auto dt = step_guard.dt(pose.header().sample_time_s());
+        const auto dt = step_guard.dt(pose.header().sample_time_s(), pose.header().epoch());
         if (!dt) return;  // never step backwards
         const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
         if (o.command.limited() != 0) ++limited;

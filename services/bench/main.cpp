@@ -148,6 +148,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   std::vector<ProcUse> use0;
   for (auto& p : procs) use0.push_back(proc_use(p->pid()));
   msg::AircraftMotion m;
+  m.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
   std::int64_t deadline = bus::monotonic_ns();
   const std::int64_t t_start = deadline;
   for (std::size_t k = 0; k < n && !bus::stop_requested(); ++k) {

@@ -132,29 +132,41 @@ class Station {
   int motion(msg::MotionCommandKind kind, std::string* reason) {
     msg::MotionCommand c;
     c.kind(kind);
-    return send_acked(motion_, c, "platform", reason, [](const View& v, unsigned long long id) {
-      return v.have_platform && v.platform.last_motion_command_id() == id
-                 ? std::optional<std::pair<bool, std::string>>(
-                       {v.platform.last_motion_command_accepted(),
-                        service::text_of(v.platform.last_motion_command_reason())})
-                 : std::nullopt;
-    });
+    return send_acked(
+        motion_, c, "platform", reason,
+        [](const View& v, unsigned long long id) {
+          return v.have_platform && v.platform.last_motion_command_id() == id
+                     ? std::optional<std::pair<bool, std::string>>(
+                           {v.platform.last_motion_command_accepted(),
+                            service::text_of(v.platform.last_motion_command_reason())})
+                     : std::nullopt;
+        },
+        /*resend=*/true);
   }
 
  private:
   // Sends `m` with a fresh id to `who` and waits up to 5 s for its ack, found in the view by
-  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer.
+  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer. With `resend` (motion commands: the
+  // platform answers a repeat of a command it has carried out without carrying it out again),
+  // sends it again every 200 ms until it sees the answer: a write can reach only the readers
+  // matched so far (another reader of the topic may have matched before the platform), and a
+  // flood of other commands can overwrite the answer before it is seen.
   template <class W, class M, class Ack>
-  int send_acked(W& w, M& m, const std::string& who, std::string* reason, const Ack& ack) {
+  int send_acked(W& w, M& m, const std::string& who, std::string* reason, const Ack& ack,
+                 bool resend = false) {
     m.id(++next_id_);
     m.source(kName);
     if (!wait_match(w)) return no_answer(reason, "no " + who);
     const auto sent = std::chrono::steady_clock::now();
-    w.write(m);
+    const auto end = sent + std::chrono::seconds(5);
     const unsigned long long id = m.id();
     std::optional<std::pair<bool, std::string>> answer;
-    wait([&](const View& v) { return (answer = ack(v, id)).has_value(); }, std::chrono::seconds(5),
-         std::chrono::milliseconds(1));
+    do {
+      w.write(m);
+      wait([&](const View& v) { return (answer = ack(v, id)).has_value(); },
+           resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(5000),
+           std::chrono::milliseconds(1));
+    } while (!answer && std::chrono::steady_clock::now() < end);
     if (!answer) return no_answer(reason, "the " + who + " did not answer");
     last_ack_ms_ =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();

@@ -81,6 +81,7 @@ int run(cli::Args& args) {
 
   const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
   msg::AircraftMotion m;
+  m.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
   msg::FlightPhase phase;
   phase.scenario(sc.name);
   unsigned long long late = 0;

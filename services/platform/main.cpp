@@ -18,6 +18,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -103,6 +104,7 @@ int run(cli::Args& args) {
   struct Motion {
     msg::MotionCommand cmd;
     std::array<char, 48> sender{};
+    std::array<std::uint8_t, 16> writer{};  // the writer's GUID: (writer, id) names a command
   };
   service::Handoff<Motion> motion_box(16);
 
@@ -118,8 +120,13 @@ int run(cli::Args& args) {
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command",
       [&](const msg::MotionCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
-        Motion m{c, {}};
+        Motion m{c, {}, {}};
         std::snprintf(m.sender.data(), m.sender.size(), "%s", part.sender_of(info).c_str());
+        const auto& guid = info.sample_identity.writer_guid();
+        std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
+                  m.writer.begin());
+        std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
+                  m.writer.begin() + 12);
         motion_box.put(m);
       });
   // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
@@ -160,6 +167,16 @@ int run(cli::Args& args) {
   const double dt = 1.0 / rate;
   Arrived in;
   std::vector<Motion> mcs;
+  // The last command answered to each of the last 16 writers.
+  struct Answer {
+    std::array<std::uint8_t, 16> writer{};
+    unsigned long long id = ~0ull;
+    bool ok = false;
+    std::array<char, 64> reason{};
+    unsigned long long used = 0;  // servo tick
+  };
+  std::array<Answer, 16> answered{};
+  unsigned long long repeats = 0;
   mcs.reserve(16);
   msg::PlatformState st;
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
@@ -200,6 +217,25 @@ int run(cli::Args& args) {
     const bool acked = motion_box.try_take_all(mcs);  // 1
     for (const Motion& m : mcs) {
       const msg::MotionCommand& mc = m.cmd;
+      // A command sent again (the console resends until it sees its answer) is answered again,
+      // not carried out again: the last answer to each writer is kept (a flood from one writer
+      // takes one slot; the slot used longest ago goes to a writer not seen before).
+      Answer* slot = &answered[0];
+      for (Answer& a : answered) {
+        if (a.writer == m.writer) {
+          slot = &a;
+          break;
+        }
+        if (a.used < slot->used) slot = &a;
+      }
+      slot->used = tick;
+      if (slot->writer == m.writer && slot->id == mc.id()) {
+        st.last_motion_command_id(slot->id);
+        st.last_motion_command_accepted(slot->ok);
+        st.last_motion_command_reason(slot->reason);
+        ++repeats;
+        continue;
+      }
       std::string why;
       bool ok = true;
       switch (mc.kind()) {
@@ -225,6 +261,7 @@ int run(cli::Args& args) {
       st.last_motion_command_id(mc.id());
       st.last_motion_command_accepted(ok);
       service::set_text(st.last_motion_command_reason(), why);
+      *slot = {m.writer, mc.id(), ok, st.last_motion_command_reason(), tick};
       LogLine line;  // said by the logger thread: the loop never prints
       std::snprintf(line.text.data(), line.text.size(),
                     "%s: motion command %llu from %s (says %.32s): %s%s", kName,
@@ -284,6 +321,8 @@ int run(cli::Args& args) {
   motion_in.stop();
   log_stop = true;
   logger.join();
+  if (repeats > 0)
+    std::printf("%s: %llu motion commands sent again, answered again\n", kName, repeats);
   if (log_dropped > 0)
     std::printf("%s: %llu log lines dropped (the logger was busy)\n", kName, log_dropped.load());
   const platform::BaseStatus& fin = base.status();

@@ -87,7 +87,7 @@ int run(cli::Args& args) {
           filter.set_params(limiter.effective());  // the cost order switches at once
           hand_out = true;
         }
-        const auto dt_or = step_guard.dt(a.header().sample_time_s());
+        const auto dt_or = step_guard.dt(a.header().sample_time_s(), a.header().epoch());
         if (!dt_or) return;  // not after the previous sample: never step backwards
         const double dt = *dt_or;
         const double t = a.header().sample_time_s();

@@ -347,6 +347,101 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
       << platform.output();
 }
 
+// A restarted flight model starts its sample time at 0 again, with a new epoch: every stage
+// follows it at once. (Before epochs, the washout dropped every sample as old until the new
+// time passed the old, and the actuators with it.) Killed, the flight leaves the base to fault
+// and settle; restarted, a reset and an engage bring the chain back.
+TEST(Suite, ARestartedFlightModelIsFollowedAtOnce) {
+  Suite s(48, "flight_restart");
+  Instructor ins(48);
+  start_chain(s);
+  bus::Participant watch(test_participant(48, "watch"));
+  std::atomic<double> earliest_pose{1e300}, earliest_command{1e300};
+  std::atomic<bool> restarted{false};
+  const auto note = [&](std::atomic<double>& earliest, double t) {
+    if (restarted && t < earliest) earliest = t;
+  };
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> poses(
+      watch, bus::topic::kPlatformPose, watch.stream_profile(),
+      [&](const msg::PlatformPose& p) { note(earliest_pose, p.header().sample_time_s()); });
+  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> commands(
+      watch, bus::topic::kActuatorCommand, watch.stream_profile(),
+      [&](const msg::ActuatorCommand& c) { note(earliest_command, c.header().sample_time_s()); });
+
+  Child* flight = &s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.command_sample_time_s() > 4; },
+      std::chrono::seconds(40), &st))
+      << "the suite never ran long enough";
+  flight->kill9();
+  const double t_old = st.command_sample_time_s();
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
+                             std::chrono::seconds(5), &st));
+  restarted = true;
+  flight = &s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"}, "_again");
+  // Followed from its start: poses and commands of times the old stream had long passed.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while ((earliest_pose > 1.0 || earliest_command > 1.0) && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_LT(earliest_pose.load(), 1.0) << "the washout did not follow (old time " << t_old << ")";
+  EXPECT_LT(earliest_command.load(), 1.0) << "the actuators did not follow";
+
+  // Reset once the base has settled (refused while it still settles), then engage.
+  for (int k = 0; k < 30 && st.mode() != 0; ++k) {
+    ins.command(msg::MotionCommandKind::RESET_FAULT);
+    ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
+                   std::chrono::seconds(1), &st);
+  }
+  ASSERT_EQ(st.mode(), 0);
+  ins.command(msg::MotionCommandKind::ENGAGE);
+  const unsigned long long before = st.commands_received();
+  EXPECT_TRUE(ins.wait_state(
+      [&](const msg::PlatformState& x) {
+        return x.mode() == 2 && x.commands_received() > before + 500;
+      },
+      std::chrono::seconds(30), &st))
+      << "the base did not follow the restarted flight";
+  EXPECT_EQ(st.faults(), 1u) << service::text_of(st.fault());
+  poses.stop();
+  commands.stop();
+}
+
+// One aircraft-motion-derived sample from a foreign writer, stamped 1e12 s, must not wedge the
+// stage that takes it: the actuators follow the real stream again within three samples, and the
+// base stays engaged.
+TEST(Suite, OnePoseFromTheFarFutureDoesNotWedgeTheActuators) {
+  Suite s(49, "future_pose");
+  Instructor ins(49);
+  start_chain(s);
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
+  bus::Participant foreign(test_participant(49, "foreign"));
+  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> poses(
+      foreign, bus::topic::kPlatformPose, foreign.stream_profile());
+  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> inject(
+      foreign, bus::topic::kPlatformPose, foreign.stream_profile());
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      std::chrono::seconds(40), &st));
+  msg::PlatformPose p;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!poses.take(p) && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (inject.matched() < 2 && std::chrono::steady_clock::now() < until)  // the actuators too
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  p.header().sample_time_s(1e12);  // a real pose, stamped far ahead
+  inject.write(p);
+  const unsigned long long before = st.commands_received();
+  ASSERT_TRUE(ins.wait_state(
+      [&](const msg::PlatformState& x) {
+        return x.commands_received() > before + 1000 || x.mode() != 2;
+      },
+      std::chrono::seconds(20), &st));
+  EXPECT_EQ(st.mode(), 2) << "faulted: " << service::text_of(st.fault());
+  EXPECT_GT(st.commands_received(), before + 1000) << "the actuators wedged";
+}
+
 // The platform's local stop input (a hardwired button on its own computer): pressed, the base
 // stops and refuses to engage, whatever comes over DDS; released, it engages again; a stop input
 // that cannot be read counts as pressed.

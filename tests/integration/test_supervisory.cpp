@@ -2,11 +2,13 @@
 // switching on the touchdown flag, and invalid requests refused without effect.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
+#include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
 #include "csv_table.hpp"
@@ -214,6 +216,46 @@ TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {
   EXPECT_TRUE(st.output.find("SETTLING") != std::string::npos ||
               st.output.find("PARKED") != std::string::npos)
       << st.output;
+}
+
+// One-shot motion commands are not lost: with another reader of the motion-command topic
+// present (the console's write could match it before the platform) and a foreign writer flooding
+// the platform with commands (whose answers overwrite the console's), every engage and emergency
+// stop from the console is carried out and its answer seen.
+TEST(Console, MotionCommandsArriveAndAreAnsweredDespiteAnotherReaderAndAFlood) {
+  Suite s(52, "command_flood");
+  s.start_ready("platform", {});
+  bus::Participant other(test_participant(52, "other"));
+  bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> bystander(
+      other, bus::topic::kMotionCommand, "command");
+  bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> flood(
+      other, bus::topic::kMotionCommand, "command");
+  std::atomic<bool> stop{false};
+  std::thread flooder([&] {
+    msg::MotionCommand c;
+    c.kind(msg::MotionCommandKind::RESET_FAULT);  // refused (no fault): changes nothing
+    c.source("flood");
+    for (unsigned long long id = 1; !stop; ++id) {
+      c.id(id);
+      flood.write(c);
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+  });
+  int lost = 0;
+  for (int k = 0; k < 6; ++k) {
+    const CommandResult e = run_command(console(52, "engage"));
+    lost += e.exit_code != 0;
+    EXPECT_EQ(e.exit_code, 0) << e.output;
+    const CommandResult x = run_command(console(52, "estop"));
+    lost += x.exit_code != 0;
+    EXPECT_EQ(x.exit_code, 0) << x.output;
+    EXPECT_NE(x.output.find("MOTION STOPPED"), std::string::npos) << x.output;
+    // Parked again before the next engage (refused while it settles).
+    status_shows(52, "MOTION PARKED", std::chrono::seconds(20));
+  }
+  stop = true;
+  flooder.join();
+  EXPECT_EQ(lost, 0);
 }
 
 // Discovery trouble on the status line: the console names the services it cannot see, and each

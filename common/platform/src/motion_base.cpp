@@ -126,6 +126,7 @@ bool MotionBase::engage(std::string* why) {
   }
   st_.mode = Mode::kEngaging;
   have_cmd_ = false;  // commands from before the engage are not followed
+  behind_ = 0;
   cmd_age_ = 0;
   start_profile({g_.neutral});
   return true;
@@ -173,13 +174,27 @@ void MotionBase::fault(const std::string& why) {
 }
 
 void MotionBase::command(const BaseCommand& c) {
-  if (!std::isfinite(c.sample_time) || (have_cmd_ && !(c.sample_time > cmd_.sample_time))) {
-    ++st_.stale_commands;  // not after the previous (a repeat, or time gone back): not fresh
+  if (!std::isfinite(c.sample_time)) {
+    ++st_.stale_commands;
     return;
   }
-  // Speed and acceleration of the command from its sample times; zero across a gap or at first.
+  // A new stream: the first command, a new epoch (a restarted flight model), or kRestartAfter
+  // commands in a row not after the last one taken but in order among themselves (time gone
+  // back in the same epoch, or one command far ahead that would make every later one stale).
+  bool restart = !have_cmd_ || c.epoch != cmd_.epoch;
+  if (!restart && !(c.sample_time > cmd_.sample_time)) {
+    ++st_.stale_commands;  // not after the previous (a repeat, or time gone back): not fresh
+    behind_ = behind_ > 0 && c.sample_time > behind_t_ ? behind_ + 1 : 1;
+    behind_t_ = c.sample_time;
+    if (behind_ < kRestartAfter) return;
+    restart = true;
+  }
+  behind_ = 0;
+  if (restart && have_cmd_) ++st_.stream_restarts;
+  // Speed and acceleration of the command from its sample times; zero across a gap, at first
+  // and at a restart.
   const double dt = c.sample_time - cmd_.sample_time;
-  const bool derive = have_cmd_ && finite(c.length) && finite(cmd_.length) && std::isfinite(dt) &&
+  const bool derive = !restart && finite(c.length) && finite(cmd_.length) && std::isfinite(dt) &&
                       dt <= g_.command_timeout;
   // The latency estimate restarts with the stream (first command, or after a gap); it follows
   // any faster arrival at once and a slower one at 1 ms per second (clock drift).

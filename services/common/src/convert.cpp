@@ -13,6 +13,7 @@ void derive_header(msg::Header& h, const msg::Header& from, unsigned long long s
   h.sample_time_s(from.sample_time_s());
   h.origin_stamp_ns(from.origin_stamp_ns());
   h.stamp_ns(bus::monotonic_ns());
+  h.epoch(from.epoch());
 }
 
 washout::WashoutInput washout_input(const msg::AircraftMotion& m) {
@@ -71,7 +72,7 @@ void fill_command(msg::ActuatorCommand& c, const platform::ActuatorOutput& o,
 }
 
 platform::BaseCommand base_command_of(const msg::ActuatorCommand& c) {
-  return {c.length(), c.header().sample_time_s(), c.fault()};
+  return {c.length(), c.header().sample_time_s(), c.fault(), c.header().epoch()};
 }
 
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose) {
@@ -86,6 +87,7 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const plat
   s.brake_overrides(b.brake_overrides);
   s.invalid_steps(b.invalid_steps);
   s.stale_commands(b.stale_commands);
+  s.stream_restarts(b.stream_restarts);
 }
 
 void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) {

@@ -8,10 +8,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <random>
 
 #include "motioncue/config/config_error.hpp"
 
@@ -194,17 +196,30 @@ std::string own_dir() {
   return p.substr(0, p.rfind('/'));
 }
 
-std::optional<double> StepGuard::dt(double t) {
-  if (!started_) {
-    started_ = true;
-    prev_ = t;
-    return dt_;
+std::optional<double> StepGuard::restart(double t, std::uint64_t epoch) {
+  if (started_) ++restarts_;
+  started_ = true;
+  epoch_ = epoch;
+  prev_ = t;
+  behind_ = 0;
+  return dt_;
+}
+
+std::optional<double> StepGuard::dt(double t, std::uint64_t epoch) {
+  if (!std::isfinite(t)) {
+    ++non_finite_;
+    return std::nullopt;
   }
+  if (!started_ || epoch != epoch_) return restart(t, epoch);
   double dt = t - prev_;
   if (!(dt > 0)) {
     ++out_of_order_;
+    behind_ = behind_ > 0 && t > behind_t_ ? behind_ + 1 : 1;
+    behind_t_ = t;
+    if (behind_ >= kRestartAfter) return restart(t, epoch);
     return std::nullopt;
   }
+  behind_ = 0;
   if (dt < min_ * dt_) {
     ++too_soon_;
     return std::nullopt;
@@ -215,6 +230,13 @@ std::optional<double> StepGuard::dt(double t) {
   }
   prev_ = t;
   return dt;
+}
+
+std::uint64_t new_epoch() {
+  std::random_device rd;
+  std::uint64_t e = 0;
+  while (e == 0) e = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  return e;
 }
 
 void announce_ready(const std::string& name) {

@@ -170,6 +170,35 @@ TEST(MotionBase, StaleCommandsDoNotFeedTheWatchdog) {
   EXPECT_GT(r.base.status().stale_commands, 40u);
 }
 
+// A restarted flight model (new epoch, sample time from 0 again) is followed at once; one
+// command stamped far ahead (1e12 s, a foreign writer) costs three stale commands, not the
+// stream: the base stays engaged, the limits hold every tick, and both restarts are counted.
+TEST(MotionBase, ARestartedOrPoisonedCommandStreamIsFollowedAgain) {
+  const Geometry g = testing::default_geometry();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  follow_for(r, 2.0);
+  // The flight restarted: epoch 7, its time from 0.
+  for (int k = 0; k < 1000; ++k) {
+    if (k % 2 == 0) r.base.command({commanded(g, 0.5 + r.t), k * kServoDt, false, 7});
+    r.tick();
+  }
+  EXPECT_EQ(r.base.status().mode, Mode::kEngaged) << r.base.status().fault;
+  EXPECT_EQ(r.base.status().stream_restarts, 1u);
+  EXPECT_EQ(r.base.status().stale_commands, 0u);
+  // One command from the far future, then the stream as it was.
+  r.base.command({commanded(g, 0.5 + r.t), 1e12, false, 7});
+  r.tick();
+  for (int k = 1000; k < 3000; ++k) {
+    if (k % 2 == 0) r.base.command({commanded(g, 0.5 + r.t), k * kServoDt, false, 7});
+    r.tick();
+  }
+  EXPECT_EQ(r.base.status().mode, Mode::kEngaged) << r.base.status().fault;
+  EXPECT_EQ(r.base.status().stream_restarts, 2u);
+  EXPECT_EQ(r.base.status().stale_commands, 3u);
+  EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
+}
+
 TEST(MotionBase, EngagedWithoutAnyCommandFaultsAfterTheFirstCommandTimeout) {
   const Geometry g = testing::default_geometry();
   Rig r(g, g.neutral);

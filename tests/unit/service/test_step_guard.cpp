@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "motioncue/service/service.hpp"
 
 namespace motioncue::service {
@@ -29,6 +31,34 @@ TEST(StepGuard, RefusesAStepFarShorterThanThePeriod) {
   EXPECT_EQ(g.out_of_order(), 0u);
   EXPECT_NEAR(*g.dt(1.0006), 0.0006, 1e-15);  // over a quarter of a period is a step
   EXPECT_NEAR(*g.dt(1.0026), 0.002, 1e-12);   // measured from the last step taken
+}
+
+// A writer restarted with a new epoch is followed at once, its time from 0 again; within one
+// epoch, time gone back for good (or one sample far ahead) is followed after three samples in
+// order; duplicates and a single old sample never restart; a non-finite time is skipped.
+TEST(StepGuard, FollowsARestartedOrPoisonedStream) {
+  StepGuard g(0.002);
+  g.dt(20.0, 1);
+  EXPECT_NEAR(*g.dt(20.002, 1), 0.002, 1e-12);
+  EXPECT_EQ(g.dt(0.0, 2), 0.002);  // new epoch: on at once
+  EXPECT_NEAR(*g.dt(0.002, 2), 0.002, 1e-15);
+  EXPECT_EQ(g.restarts(), 1u);
+
+  EXPECT_NEAR(*g.dt(1e12, 2), 0.010, 1e-15);  // far ahead: one clamped step
+  EXPECT_FALSE(g.dt(0.004, 2).has_value());
+  EXPECT_FALSE(g.dt(0.006, 2).has_value());
+  EXPECT_EQ(g.dt(0.008, 2), 0.002);  // the third in order: followed
+  EXPECT_NEAR(*g.dt(0.010, 2), 0.002, 1e-15);
+  EXPECT_EQ(g.restarts(), 2u);
+
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(g.dt(0.010, 2).has_value());  // duplicates
+  EXPECT_FALSE(g.dt(0.001, 2).has_value());
+  EXPECT_NEAR(*g.dt(0.012, 2), 0.002, 1e-15);
+  EXPECT_FALSE(g.dt(std::nan(""), 2).has_value());
+  EXPECT_FALSE(g.dt(INFINITY, 2).has_value());
+  EXPECT_EQ(g.non_finite(), 2u);
+  EXPECT_NEAR(*g.dt(0.014, 2), 0.002, 1e-15);
+  EXPECT_EQ(g.restarts(), 2u);
 }
 
 }  // namespace

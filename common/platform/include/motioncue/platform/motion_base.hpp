@@ -72,10 +72,11 @@ class SimulatedDriver final : public ActuatorDriver {
 
 // An actuator command as the base takes it.
 struct BaseCommand {
-  Lengths length{};        // m: the actuator block's limited lengths
-  double sample_time = 0;  // s: of the aircraft sample it derives from (a command not after the
-                           // previous one is stale: it does not feed the watchdog)
-  bool fault = false;      // its sender flags it invalid (a non-finite input held off)
+  Lengths length{};         // m: the actuator block's limited lengths
+  double sample_time = 0;   // s: of the aircraft sample it derives from (a command not after the
+                            // previous one is stale: it does not feed the watchdog)
+  bool fault = false;       // its sender flags it invalid (a non-finite input held off)
+  std::uint64_t epoch = 0;  // the aircraft stream's run it derives from (a new one restarts)
 };
 
 struct BaseStatus {
@@ -89,6 +90,7 @@ struct BaseStatus {
                                       // tracking (the base held itself off an end)
   std::uint64_t invalid_steps = 0;    // steps refused for their dt
   std::uint64_t stale_commands = 0;   // commands not after the previous one
+  std::uint64_t stream_restarts = 0;  // command streams followed anew (new epoch, time reset)
 };
 
 class MotionBase {
@@ -139,11 +141,14 @@ class MotionBase {
   BaseCommand cmd_;
   Lengths cmd_v_{}, cmd_a_{};
   bool have_cmd_ = false;
-  double cmd_age_ = 0;    // s: since the last fresh command arrived
-  double engaged_t_ = 0;  // s: since ENGAGED was entered (for the first command)
-  bool live_ = false;     // engaged and following (a fresh command came since)
-  double live_t_ = 0;     // s: since following began (the fade-in)
-  double now_ = 0;        // s: servo time
+  static constexpr int kRestartAfter = 3;  // stale commands in a row, in order: a new stream
+  int behind_ = 0;                         // such commands so far
+  double behind_t_ = 0;                    // the last one's sample time
+  double cmd_age_ = 0;                     // s: since the last fresh command arrived
+  double engaged_t_ = 0;                   // s: since ENGAGED was entered (for the first command)
+  bool live_ = false;                      // engaged and following (a fresh command came since)
+  double live_t_ = 0;                      // s: since following began (the fade-in)
+  double now_ = 0;                         // s: servo time
   // The least delay seen from a command's sample time to its arrival (servo time minus sample
   // time), relaxing upward: a command taken a tick late is extrapolated from its own time.
   double latency_ = 0;
