@@ -1,6 +1,7 @@
 // Supervisory control over DDS: the instructor console in a real terminal (tmux), automatic set
 // switching on the touchdown flag, and invalid requests refused without effect.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <functional>
@@ -409,6 +410,12 @@ TEST(Console, AnotherScenarioIsFlownAfterAFadeToRest) {
 
   expect_console(34, "scenario /nonexistent.yaml", 1,
                  "refused: /nonexistent.yaml: cannot open file");
+  // Nothing that is not a bounded regular file: a device that never ends (it made the flight
+  // allocate without end), a FIFO nobody writes (it blocked the loader for good).
+  expect_console(34, "scenario /dev/zero", 1, "refused: /dev/zero: not a regular file");
+  const std::string fifo = s.dir() + "/fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  expect_console(34, "scenario " + fifo, 1, "refused: " + fifo + ": not a regular file");
   EXPECT_TRUE(status_shows(34, "flight periodic", std::chrono::seconds(5)));
 
   expect_console(34, "scenario yaw-ramp", 0, "scenario yaw-ramp loaded");

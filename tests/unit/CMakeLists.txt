@@ -3,7 +3,8 @@ motioncue_test(test_washout
           washout/test_adaptation.cpp washout/test_gradient.cpp washout/test_washback.cpp
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
   LIBS motioncue_washout motioncue_config)
-motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp LIBS motioncue_config)
+motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp config/test_read_file.cpp
+               LIBS motioncue_config motioncue_files)
 motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flight_scenarios.cpp
                offline/test_freeze.cpp LIBS motioncue_offline motioncue_config)
 motioncue_test(test_platform

@@ -1,5 +1,7 @@
 #include "motioncue/cli/args.hpp"
 
+#include "motioncue/files/read_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -77,10 +79,14 @@ bool Args::parse(int argc, char** argv) {
 
 void Args::apply_config_file(const std::string& path) {
   YAML::Node root;
+  std::string text;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw UsageError(path + ": cannot open file");
+    text = files::read_regular_file(path, files::kMaxConfigBytes);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
+  }
+  try {
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw UsageError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }

@@ -1,5 +1,7 @@
 #include "motioncue/config/yaml_util.hpp"
 
+#include "motioncue/files/read_file.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -7,11 +9,11 @@
 namespace motioncue::config {
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return files::read_regular_file(path, files::kMaxConfigBytes);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(e.what());
+  }
 }
 
 YamlDoc YamlDoc::load_file(const std::string& path) {

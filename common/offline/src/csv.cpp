@@ -1,5 +1,7 @@
 #include "motioncue/offline/csv.hpp"
 
+#include "motioncue/files/read_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -139,11 +141,7 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
 }
 
 Track read_track_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_track_csv(ss.str(), path);
+  return parse_track_csv(files::read_regular_file(path, files::kMaxTrackBytes), path);
 }
 
 CsvWriter::CsvWriter(const std::string& path) : path_(path), buf_(1 << 20) {

@@ -1,0 +1,3 @@
+add_library(motioncue_files STATIC src/read_file.cpp)
+target_include_directories(motioncue_files PUBLIC include)
+target_link_libraries(motioncue_files PRIVATE motioncue_warnings)
