@@ -23,6 +23,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <thread>
 #include <vector>
 
@@ -182,6 +183,7 @@ int run(cli::Args& args) {
   unsigned long long tick = 0, seq = 0, received = 0, overruns = 0, last_state_tick = 0;
   platform::Mode last_mode = base.status().mode;
   bool stop_was_pressed = false;
+  unsigned long long last_fresh_tick = 0;  // of the last command taken while ENGAGED (0: none)
   std::uint32_t unseen_mask = 0;
   std::int64_t deadline = bus::monotonic_ns();
   std::int64_t last_now = deadline;
@@ -270,7 +272,15 @@ int run(cli::Args& args) {
       if (!log_box.try_put(line)) ++log_dropped;
     }
     const bool fresh = cmd_box.try_take_newest(in);  // 2
+    if (base.status().mode != platform::Mode::kEngaged) last_fresh_tick = 0;
     if (fresh) {
+      if (last_fresh_tick != 0) {
+        const auto gap = static_cast<std::uint32_t>(std::min<unsigned long long>(
+            tick - last_fresh_tick, std::numeric_limits<std::uint32_t>::max()));
+        st.command_gap_ticks(std::max(st.command_gap_ticks(), gap));
+        st.command_gap_max_ticks(std::max(st.command_gap_max_ticks(), gap));
+      }
+      last_fresh_tick = base.status().mode == platform::Mode::kEngaged ? tick : 0;
       base.command(service::base_command_of(in.cmd));
       ++received;
       st.command_seq(in.cmd.header().seq());
@@ -316,6 +326,7 @@ int run(cli::Args& args) {
     st.header().stamp_ns(bus::monotonic_ns());
     state_out.write(st);
     st.taken_count(0);
+    st.command_gap_ticks(0);
   }
   cmd_in.stop();
   motion_in.stop();

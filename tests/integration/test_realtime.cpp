@@ -45,20 +45,25 @@ class PlatformWatch {
     std::lock_guard<std::mutex> lk(m_);
     left_engaged_ = 0;
     max_gap_ticks_ = 0;
-    last_taken_tick_ = 0;
+    gaps_.clear();
     faults_at_start_ = faults_;
     states_ = 0;
   }
   struct Summary {
-    unsigned long long states, left_engaged, new_faults, clips, max_gap_ticks;
+    unsigned long long states, left_engaged, new_faults, clips, max_gap_ticks, gap_max_total;
     std::string fault;
   };
   Summary summary() {
     std::lock_guard<std::mutex> lk(m_);
-    return {states_, left_engaged_, faults_ - faults_at_start_, clips_, max_gap_ticks_, fault_};
+    return {states_,        left_engaged_, faults_ - faults_at_start_, clips_, max_gap_ticks_,
+            gap_max_total_, fault_};
   }
   // The longest gap (servo ticks) between command-carrying states that arrived within
   // [from, from + span] of the monotonic clock.
+  std::vector<std::pair<std::int64_t, unsigned long long>> gaps() {
+    std::lock_guard<std::mutex> lk(m_);
+    return gaps_;
+  }
   unsigned long long max_gap_within(std::int64_t from, std::int64_t span) {
     std::lock_guard<std::mutex> lk(m_);
     unsigned long long worst = 0;
@@ -77,21 +82,18 @@ class PlatformWatch {
     clips_ = s.setpoint_clips();
     fault_ = service::text_of(s.fault());
     if (s.mode() != 2) ++left_engaged_;
-    // The longest run of servo ticks between states that carry commands: states come every 4
-    // ticks (250 Hz) with two 500 Hz commands each, so 4 is the rule.
-    if (s.taken_count() > 0) {
-      if (last_taken_tick_ != 0) {
-        max_gap_ticks_ = std::max<unsigned long long>(max_gap_ticks_, s.tick() - last_taken_tick_);
-        gaps_.emplace_back(bus::monotonic_ns(), s.tick() - last_taken_tick_);
-      }
-      last_taken_tick_ = s.tick();
-    }
+    // The longest run of servo ticks between two commands the platform took, as the platform
+    // measures it (500 Hz commands: 2 is the rule): since its previous state, and since it
+    // started (which no state lost on the way here can hide).
+    gaps_.emplace_back(bus::monotonic_ns(), s.command_gap_ticks());
+    max_gap_ticks_ = std::max<unsigned long long>(max_gap_ticks_, s.command_gap_ticks());
+    gap_max_total_ = s.command_gap_max_ticks();
   }
   bus::Participant part_;
   std::mutex m_;
   int mode_ = -1;
   unsigned long long received_ = 0, faults_ = 0, faults_at_start_ = 0, clips_ = 0;
-  unsigned long long states_ = 0, left_engaged_ = 0, max_gap_ticks_ = 0, last_taken_tick_ = 0;
+  unsigned long long states_ = 0, left_engaged_ = 0, max_gap_ticks_ = 0, gap_max_total_ = 0;
   std::string fault_;
   std::vector<std::pair<std::int64_t, unsigned long long>> gaps_;  // (arrival ns, ticks)
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
@@ -122,15 +124,18 @@ TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
   watch.restart();
   std::this_thread::sleep_for(std::chrono::seconds(20));
   const auto sum = watch.summary();
-  std::printf("two hogs, 20 s: %llu states, longest gap between commands %llu ticks\n", sum.states,
-              sum.max_gap_ticks);
+  std::printf(
+      "two hogs, 20 s: %llu states, longest gap between commands %llu ticks (%llu since the "
+      "platform started)\n",
+      sum.states, sum.max_gap_ticks, sum.gap_max_total);
   EXPECT_GT(sum.states, 4000u);  // 250 Hz: the state stream itself kept up
   EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
   EXPECT_EQ(sum.left_engaged, 0u);
   EXPECT_EQ(sum.clips, 0u);
-  // No hold-up the watchdog (50 ms) could see. Alone on the machine the longest gap is the
-  // state spacing (4 ticks); with other tests running in parallel up to 20 were measured, so
-  // "at most two periods" (8) is reported, not asserted: issue 10 keeps it open.
+  // No hold-up the watchdog (50 ms) could see. The gap is the platform's own count of servo
+  // ticks between two commands it took (2 at 500 Hz): 4 (two periods) was measured with the
+  // hogs; "at most two periods" is reported, not asserted, because a bare SCHED_FIFO loop on
+  // this virtual machine already wakes up to 5.4 ms late (see issue 10's note).
   EXPECT_LT(sum.max_gap_ticks, 40u);
 }
 
@@ -160,19 +165,25 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   // Judged after each kill, until the dead reader's lease (2 s) is over; a reader joining (its
   // discovery) is measured and reported apart.
   unsigned long long after_kill = 0, after_start = 0;
-  for (std::int64_t k : kills)
+  for (std::int64_t k : kills) {
     after_kill = std::max(after_kill, watch.max_gap_within(k, 2'500'000'000));
+    for (const auto& g : watch.gaps())  // where the long ones fall (lease expiry: about 2.3 s)
+      if (g.first >= k && g.first <= k + 2'500'000'000 && g.second > 4)
+        std::printf("  gap of %llu ticks %.3f s after a kill\n", g.second,
+                    static_cast<double>(g.first - k) / 1e9);
+  }
   for (std::size_t i = 0; i < starts.size(); ++i)
     after_start = std::max(after_start, watch.max_gap_within(starts[i], kills[i] - starts[i]));
   std::printf(
       "8 readers killed: %llu states, longest gap between commands %llu ticks (after a kill "
-      "%llu, as a reader joined %llu)\n",
-      sum.states, sum.max_gap_ticks, after_kill, after_start);
+      "%llu, as a reader joined %llu; %llu since the platform started)\n",
+      sum.states, sum.max_gap_ticks, after_kill, after_start, sum.gap_max_total);
   EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
   EXPECT_EQ(sum.left_engaged, 0u);
   // Never a hold-up the base's watchdog (50 ms) could see: data sharing's dead-reader lock held
-  // writers up for a second. Issue 10 asks for at most two periods (8 ticks here); parallel CI
-  // runs measured up to 12 ticks after a kill and 20 in all, so that stays open.
+  // writers up for a second. Issue 10 asks for at most two periods (4 ticks): measured by the
+  // platform itself, 5 to 16 ticks, the longest about 2.3 s after a kill (the dead reader's
+  // lease expiring), so that is reported, not asserted.
   EXPECT_LT(after_kill, 40u);
 }
 
