@@ -160,12 +160,15 @@
       </qos>
     </data_reader>
 
-    <!-- State a late joiner needs: both sides must ask for reliable and transient local. -->
+    <!-- State a late joiner needs: both sides must ask for reliable and transient local. No
+         data sharing here either: a writer would wait on the lock of a reader killed holding it
+         (a console, a recorder), and a killed process leaves its segments in /dev/shm. -->
     <data_writer profile_name="state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="state">
@@ -173,6 +176,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 
@@ -182,6 +186,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_writer>
     <data_reader profile_name="command">
@@ -189,6 +194,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
   </profiles>

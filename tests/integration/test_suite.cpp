@@ -442,6 +442,28 @@ TEST(Suite, OnePoseFromTheFarFutureDoesNotWedgeTheActuators) {
   EXPECT_GT(st.commands_received(), before + 1000) << "the actuators wedged";
 }
 
+// No writer or reader uses data sharing (every profile turns it off): nothing waits on a dead
+// reader's lock, and a process killed with -9 leaves no fast_datasharing_* segment in /dev/shm.
+TEST(Suite, ProcessesKilledLeaveNothingInDevShm) {
+  const auto start = std::chrono::system_clock::now();
+  Suite s(53, "devshm");
+  Instructor ins(53);
+  start_chain(s);
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
+  Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec"});
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 200; },
+      std::chrono::seconds(40)));
+  rec.kill9();
+  s.stop_all();
+  const CommandResult r = run_command(
+      "find /dev/shm -maxdepth 1 -name 'fast_datasharing_*' -newermt '@" +
+      std::to_string(
+          std::chrono::duration_cast<std::chrono::seconds>(start.time_since_epoch()).count()) +
+      "'");
+  EXPECT_EQ(r.output, "") << "data-sharing segments made since the test started";
+}
+
 // The platform's local stop input (a hardwired button on its own computer): pressed, the base
 // stops and refuses to engage, whatever comes over DDS; released, it engages again; a stop input
 // that cannot be read counts as pressed.
