@@ -71,6 +71,13 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   EXPECT_NE(r.output.find(bad + ":2: transport: transport 'lna' is not udp, shm or lan"),
             std::string::npos)
       << r.output;
+  // A key given twice: the second would be ignored silently.
+  ASSERT_EQ(run_command("printf 'domain: 7\\nrealtime: true\\ndomain: 8\\n' > " + bad).exit_code,
+            0);
+  const CommandResult d = run_command(bin("motioncue-platform") + " --config " + bad + " --check");
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.output.find(bad + ":3: domain: duplicate key (first on line 1)"), std::string::npos)
+      << d.output;
 }
 
 }  // namespace

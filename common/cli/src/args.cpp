@@ -1,6 +1,7 @@
 #include "motioncue/cli/args.hpp"
 
 #include "motioncue/files/read_file.hpp"
+#include "motioncue/files/yaml_duplicates.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -91,6 +92,9 @@ void Args::apply_config_file(const std::string& path) {
     throw UsageError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }
   if (!root.IsMap()) throw UsageError(path + ":1: the file must be a YAML mapping");
+  if (const auto d = files::find_duplicate_key(root))
+    throw UsageError(path + ":" + std::to_string(d->line) + ": " + d->key +
+                     ": duplicate key (first on line " + std::to_string(d->first_line) + ")");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     const std::string line = std::to_string(it->first.Mark().line + 1);

@@ -1,6 +1,7 @@
 #include "motioncue/config/yaml_util.hpp"
 
 #include "motioncue/files/read_file.hpp"
+#include "motioncue/files/yaml_duplicates.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -24,6 +25,9 @@ YamlDoc YamlDoc::parse(const std::string& text, const std::string& source) {
   try {
     YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) throw ConfigError(source + ":1: the file must be a YAML mapping");
+    if (const auto d = files::find_duplicate_key(root))
+      throw ConfigError(source + ":" + std::to_string(d->line) + ": " + d->key +
+                        ": duplicate key (first on line " + std::to_string(d->first_line) + ")");
     return YamlDoc(root, source);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);

@@ -8,6 +8,7 @@
 
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/config/yaml_util.hpp"
 
 namespace motioncue::files {
 namespace {
@@ -51,6 +52,18 @@ TEST(ReadRegularFile, TheLoadersUseIt) {
   } catch (const config::ConfigError& e) {
     EXPECT_EQ(std::string(e.what()), "/dev/zero: not a regular file");
   }
+}
+
+// A key given twice in one mapping (yaml-cpp would take the first and ignore the second) is an
+// error naming the file, the line of the repeat, and the first.
+TEST(YamlDuplicates, ARepeatedKeyIsAnErrorByLine) {
+  try {
+    config::YamlDoc::parse("name: a\nlimits:\n  x: 1\n  y: 2\n  x: 3\n", "set.yaml");
+    FAIL() << "accepted a duplicate key";
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "set.yaml:5: x: duplicate key (first on line 3)");
+  }
+  EXPECT_NO_THROW(config::YamlDoc::parse("a:\n  x: 1\nb:\n  x: 2\n", "ok.yaml"));
 }
 
 }  // namespace
