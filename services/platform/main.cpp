@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -40,6 +41,15 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-platform";
+
+// A sample's writer, as 16 bytes (GUID prefix and entity id).
+std::array<std::uint8_t, 16> guid_bytes(const eprosima::fastdds::dds::SampleInfo& info) {
+  std::array<std::uint8_t, 16> out{};
+  const auto& guid = info.sample_identity.writer_guid();
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), out.begin() + 12);
+  return out;
+}
 
 // The local stop input: a file whose first byte is '1' while the stop is pressed (a GPIO line's
 // sysfs value file, or a file a button's daemon keeps), read every 5 ms on a thread of its own
@@ -113,21 +123,38 @@ int run(cli::Args& args) {
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
       part, bus::topic::kPlatformState, part.stream_profile());
+  // One command stream at a time: the writer whose commands the base follows keeps it while it
+  // is live (a command within command_timeout_s); a second writer's commands are dropped here,
+  // on the reader's thread, before they could displace the live stream's in the hand-off, and
+  // counted. Once the live writer falls silent the base faults on its own, and the next writer
+  // to send is followed (after a reset and an engage).
+  std::mutex writer_m;
+  std::array<std::uint8_t, 16> live_writer{};
+  std::int64_t live_writer_ns = 0;
+  std::atomic<unsigned long long> foreign_commands{0};
+  const auto timeout_ns = static_cast<std::int64_t>(geometry.command_timeout * 1e9);
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
       part, bus::topic::kActuatorCommand, part.stream_profile(true),
-      [&](const msg::ActuatorCommand& c) {
-        cmd_box.put({c, bus::monotonic_ns()});
+      [&](const msg::ActuatorCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
+        const std::int64_t now = bus::monotonic_ns();
+        const std::array<std::uint8_t, 16> writer = guid_bytes(info);
+        {
+          std::lock_guard<std::mutex> lk(writer_m);
+          if (live_writer_ns != 0 && writer != live_writer && now - live_writer_ns <= timeout_ns) {
+            foreign_commands.fetch_add(1, std::memory_order_relaxed);
+            return;
+          }
+          live_writer = writer;
+          live_writer_ns = now;
+        }
+        cmd_box.put({c, now});
       });
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command",
       [&](const msg::MotionCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
         Motion m{c, {}, {}};
         std::snprintf(m.sender.data(), m.sender.size(), "%s", part.sender_of(info).c_str());
-        const auto& guid = info.sample_identity.writer_guid();
-        std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value),
-                  m.writer.begin());
-        std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value),
-                  m.writer.begin() + 12);
+        m.writer = guid_bytes(info);
         motion_box.put(m);
       });
   // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
@@ -314,6 +341,7 @@ int run(cli::Args& args) {
     last_state_tick = tick;  // 4
     service::fill_state(st, bs, base.achieved_pose());
     st.local_stop(pressed);
+    st.foreign_commands(foreign_commands.load(std::memory_order_relaxed));
     if (const std::uint32_t m = seen.missing(); m != unseen_mask) {  // rare: text made anew
       unseen_mask = m;
       service::set_text(st.unseen(), seen.peers(m));
@@ -332,6 +360,9 @@ int run(cli::Args& args) {
   motion_in.stop();
   log_stop = true;
   logger.join();
+  if (foreign_commands > 0)
+    std::printf("%s: %llu actuator commands from a second writer dropped\n", kName,
+                foreign_commands.load());
   if (repeats > 0)
     std::printf("%s: %llu motion commands sent again, answered again\n", kName, repeats);
   if (log_dropped > 0)

@@ -10,6 +10,7 @@
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
 #include "csv_table.hpp"
+#include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
 #include "suite_fixture.hpp"
@@ -60,6 +61,11 @@ class Instructor {
     cmd_.write(c);
   }
   const std::vector<msg::PlatformState>& history() const { return history_; }
+  // Every state there is now, into the history.
+  void drain() {
+    msg::PlatformState s;
+    while (state_.take(s)) history_.push_back(s);
+  }
 
  private:
   bus::Participant part_;
@@ -440,6 +446,43 @@ TEST(Suite, OnePoseFromTheFarFutureDoesNotWedgeTheActuators) {
       std::chrono::seconds(20), &st));
   EXPECT_EQ(st.mode(), 2) << "faulted: " << service::text_of(st.fault());
   EXPECT_GT(st.commands_received(), before + 1000) << "the actuators wedged";
+}
+
+// A second writer of actuator commands (without --security, anyone can be one) competing with
+// the actuators service: its commands, alternating between the ends of the stroke, are dropped
+// and counted while the actuators' stream is live; the base follows the actuators only, stays
+// engaged and never takes a command of the intruder's (whose seq numbers start at 10^9).
+TEST(Suite, ASecondWriterOfActuatorCommandsIsNotFollowed) {
+  Suite s(54, "second_writer");
+  Instructor ins(54);
+  start_chain(s);
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
+  msg::PlatformState st;
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      std::chrono::seconds(40), &st));
+  const platform::Geometry g = config::load_geometry(kGeometry);
+  bus::Participant foreign(test_participant(54, "second-writer"));
+  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> shake(
+      foreign, bus::topic::kActuatorCommand, foreign.stream_profile());
+  msg::ActuatorCommand c;
+  unsigned long long followed_foreign = 0;
+  for (int k = 0; k < 1000; ++k) {  // 2 s at 500 Hz
+    c.header().seq(1'000'000'000ull + static_cast<unsigned long long>(k));
+    c.header().sample_time_s(1e6 + k * 0.002);
+    c.length().fill(k % 2 ? g.max_length - 0.01 : g.min_length + 0.01);
+    shake.write(c);
+    ins.drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.foreign_commands() > 500; },
+                             std::chrono::seconds(5), &st));
+  for (const msg::PlatformState& x : ins.history())
+    followed_foreign += x.command_seq() >= 1'000'000'000ull;
+  EXPECT_EQ(followed_foreign, 0u) << "the base took the second writer's commands";
+  EXPECT_GT(st.foreign_commands(), 500u);
+  EXPECT_EQ(st.mode(), 2) << service::text_of(st.fault());
+  EXPECT_EQ(st.faults(), 0u);
 }
 
 // No writer or reader uses data sharing (every profile turns it off): nothing waits on a dead
