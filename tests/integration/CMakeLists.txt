@@ -1,44 +1,34 @@
 # Multi-process tests on loopback: each test its own DDS domain, readiness waits, timeouts, and
 # every child stopped even when a test fails.
-add_executable(test_suite test_suite.cpp)
-target_link_libraries(test_suite PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_suite motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-supervisor motioncue-record motioncue-offline)
-gtest_discover_tests(test_suite DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
 
-add_executable(test_supervisory test_supervisory.cpp)
-target_link_libraries(test_supervisory PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_supervisory motioncue-console motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-supervisor motioncue-record)
-gtest_discover_tests(test_supervisory DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
+# integration_test(NAME [TIMEOUT S] [LOCK NAME] [LIBS ...]): NAME.cpp against the service library,
+# built after every executable it may start.
+function(integration_test name)
+  cmake_parse_arguments(T "" "TIMEOUT;LOCK" "LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  if(NOT T_LIBS)
+    set(T_LIBS motioncue_service)
+  endif()
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} motioncue_test_support motioncue_warnings)
+  add_dependencies(${name} motioncue-console motioncue-flight motioncue-washout motioncue-actuators
+                   motioncue-platform motioncue-supervisor motioncue-record motioncue-offline
+                   motioncue-bench)
+  set(props TIMEOUT ${T_TIMEOUT} LABELS integration)
+  if(T_LOCK)
+    list(APPEND props RESOURCE_LOCK ${T_LOCK})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+endfunction()
 
-add_executable(test_bus test_bus.cpp)
-target_link_libraries(test_bus PRIVATE motioncue_dds motioncue_test_support motioncue_warnings)
-gtest_discover_tests(test_bus DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
-
-add_executable(test_realtime test_realtime.cpp)
-target_link_libraries(test_realtime PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_realtime motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-record)
+integration_test(test_suite)
+integration_test(test_supervisory)
+integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # Each of these load tests sets its own load (two CPU hogs, or readers killed): never two at a
 # time, which would be four hogs and two real-time suites on two cores.
-gtest_discover_tests(test_realtime DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration
-                     RESOURCE_LOCK realtime_load)
-
-add_executable(test_computers test_computers.cpp)
-target_link_libraries(test_computers PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_computers motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-supervisor motioncue-record)
-gtest_discover_tests(test_computers DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
-
-add_executable(test_security test_security.cpp)
-target_link_libraries(test_security PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_security motioncue-console motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-supervisor motioncue-record)
-gtest_discover_tests(test_security DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS integration)
-
-add_executable(test_deploy test_deploy.cpp)
-target_link_libraries(test_deploy PRIVATE motioncue_service motioncue_test_support motioncue_warnings)
-add_dependencies(test_deploy motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-platform motioncue-supervisor motioncue-record)
-gtest_discover_tests(test_deploy DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+integration_test(test_realtime LOCK realtime_load)
+integration_test(test_computers)
+integration_test(test_security)
+integration_test(test_deploy TIMEOUT 120)
