@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -13,6 +14,7 @@
 
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/service/child_process.hpp"
+#include "motioncue/service/service.hpp"
 #include "run_command.hpp"
 
 namespace motioncue::test {
@@ -51,6 +53,14 @@ class Suite {
     if (reliable_) argv.insert(argv.end(), {"--streams", "reliable"});
     if (!security_.empty()) argv.insert(argv.end(), {"--security", security_});
     argv.insert(argv.end(), args.begin(), args.end());
+    // The loop services real-time wherever the test may give it (CI runs as root), as the main
+    // job and the deployment run them: at normal priority a loaded CI machine starved a stage
+    // past the base's 50 ms watchdog now and then, and the base faulted mid-test.
+    const bool loop = service == "flight" || service == "washout" || service == "actuators" ||
+                      service == "platform";
+    if (loop && service::realtime_permitted() &&
+        std::find(argv.begin(), argv.end(), "--realtime") == argv.end())
+      argv.push_back("--realtime");
     const std::string log = dir_ + "/" + service + tag + "_" + std::to_string(++started_) + ".log";
     procs_.push_back(std::make_unique<Child>(argv, log));
     return *procs_.back();
