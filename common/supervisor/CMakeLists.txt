@@ -1,3 +1,3 @@
 add_library(motioncue_supervisor STATIC src/supervisor.cpp)
 target_include_directories(motioncue_supervisor PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(motioncue_supervisor PUBLIC motioncue_washout PRIVATE motioncue_warnings)
+target_link_libraries(motioncue_supervisor PUBLIC motioncue_washout PRIVATE motioncue_files motioncue_warnings)

@@ -4,4 +4,4 @@ target_include_directories(motioncue_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(motioncue_service PRIVATE
   MOTIONCUE_DEFAULT_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")
 target_link_libraries(motioncue_service PUBLIC motioncue_cli motioncue_dds motioncue_config motioncue_supervisor
-                      PRIVATE motioncue_warnings)
+                      PRIVATE motioncue_files motioncue_warnings)

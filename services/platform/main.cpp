@@ -131,7 +131,8 @@ int run(cli::Args& args) {
   std::mutex writer_m;
   std::array<std::uint8_t, 16> live_writer{};
   std::int64_t live_writer_ns = 0;
-  std::atomic<unsigned long long> foreign_commands{0};
+  unsigned long long live_seq = 0;  // the followed writer's last header.seq
+  std::atomic<unsigned long long> foreign_commands{0}, out_of_sequence{0}, lost_commands{0};
   const auto timeout_ns = static_cast<std::int64_t>(geometry.command_timeout * 1e9);
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in(
       part, bus::topic::kActuatorCommand, part.stream_profile(true),
@@ -140,12 +141,24 @@ int run(cli::Args& args) {
         const std::array<std::uint8_t, 16> writer = guid_bytes(info);
         {
           std::lock_guard<std::mutex> lk(writer_m);
-          if (live_writer_ns != 0 && writer != live_writer && now - live_writer_ns <= timeout_ns) {
+          const bool same = live_writer_ns != 0 && writer == live_writer;
+          if (live_writer_ns != 0 && !same && now - live_writer_ns <= timeout_ns) {
             foreign_commands.fetch_add(1, std::memory_order_relaxed);
             return;
           }
+          // From the followed writer, each command's seq is after the one before (DDS delivers
+          // one writer's samples in order and drops none twice): a repeat or one gone back is
+          // not its stream's, and is dropped. A gap is what the best-effort stream lost.
+          const unsigned long long seq = c.header().seq();
+          if (same && seq <= live_seq) {
+            out_of_sequence.fetch_add(1, std::memory_order_relaxed);
+            return;
+          }
+          if (same && seq > live_seq + 1)
+            lost_commands.fetch_add(seq - live_seq - 1, std::memory_order_relaxed);
           live_writer = writer;
           live_writer_ns = now;
+          live_seq = seq;
         }
         cmd_box.put({c, now});
       });
@@ -342,6 +355,8 @@ int run(cli::Args& args) {
     service::fill_state(st, bs, base.achieved_pose());
     st.local_stop(pressed);
     st.foreign_commands(foreign_commands.load(std::memory_order_relaxed));
+    st.out_of_sequence_commands(out_of_sequence.load(std::memory_order_relaxed));
+    st.lost_commands(lost_commands.load(std::memory_order_relaxed));
     if (const std::uint32_t m = seen.missing(); m != unseen_mask) {  // rare: text made anew
       unseen_mask = m;
       service::set_text(st.unseen(), seen.peers(m));
@@ -363,6 +378,9 @@ int run(cli::Args& args) {
   if (foreign_commands > 0)
     std::printf("%s: %llu actuator commands from a second writer dropped\n", kName,
                 foreign_commands.load());
+  if (out_of_sequence > 0)
+    std::printf("%s: %llu actuator commands out of sequence dropped\n", kName,
+                out_of_sequence.load());
   if (repeats > 0)
     std::printf("%s: %llu motion commands sent again, answered again\n", kName, repeats);
   if (log_dropped > 0)

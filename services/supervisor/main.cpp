@@ -32,7 +32,8 @@ bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std
     if (spec != nullptr) p.value(p.value() * spec->to_si);
   }
   out.name = r.set_name();
-  return service::params_from(si, r.cost_order(), out.params, why);
+  return service::plain_name("set name", r.set_name(), why) &&
+         service::params_from(si, r.cost_order(), out.params, why);
 }
 
 int run(cli::Args& args) {
@@ -87,8 +88,14 @@ int run(cli::Args& args) {
     bool changed = false;
     while (requests.take(req)) {  // 1
       supervisor::Result r;
-      if (req.kind() == msg::ParamRequestKind::SET_ONE) {
+      std::string bad;
+      if (!service::plain_name("source", req.source(), &bad)) {
+        r = {false, bad};  // nothing it says is echoed whole
+        req.source("?");
+      } else if (req.kind() == msg::ParamRequestKind::SET_ONE) {
         r = sup.set_one(req.name(), req.value());
+      } else if (req.kind() != msg::ParamRequestKind::SET_ALL) {
+        r = {false, "unknown request kind " + std::to_string(static_cast<unsigned>(req.kind()))};
       } else {
         supervisor::NamedSet set;
         std::string why;

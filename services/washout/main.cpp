@@ -133,7 +133,8 @@ int run(cli::Args& args) {
     while (targets_in.take(targets)) {
       washout::WashoutParams p;
       std::string why;
-      if (service::params_from(targets.params(), targets.cost_order(), p, &why)) {
+      if (service::plain_name("set name", targets.set_name(), &why) &&
+          service::params_from(targets.params(), targets.cost_order(), p, &why)) {
         const auto issues = washout::validate(p, dt_nominal);
         if (issues.empty()) {
           target_box.put(p);

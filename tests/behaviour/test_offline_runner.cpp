@@ -159,7 +159,8 @@ TEST(OfflineRunnerGeometry, BadGeometryNamesFileLineAndField) {
   }
   const auto r = run_command(kOffline + " --geometry " + bad + " --workspace");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find(bad + ":40: servo.damping: must be a positive number"), std::string::npos)
+  EXPECT_NE(r.output.find(bad + ":40: servo.damping: must be in (0, 5] (dimensionless)"),
+            std::string::npos)
       << r.output;
   std::remove(bad.c_str());
 }

@@ -485,6 +485,79 @@ TEST(Suite, ASecondWriterOfActuatorCommandsIsNotFollowed) {
   EXPECT_EQ(st.faults(), 0u);
 }
 
+// The followed writer's own stream is checked too. A stand-in for the actuators service sends
+// neutral commands; between them it repeats a seq and sends one gone 50 back (each with a newer
+// sample time, so that only the seq tells): dropped and counted, the base stays engaged and
+// never takes one. Ten seq numbers skipped are counted as lost. Then a 5 cm jump in 2 ms
+// (25 m/s, which the actuator block never sends) faults the base with that reason.
+TEST(Suite, TheFollowedWritersRepeatsAndJumpsAreRefused) {
+  Suite s(55, "sequence");
+  Instructor ins(55);
+  s.start_ready("platform", {"--engage"});
+  const platform::Geometry g = config::load_geometry(kGeometry);
+  bus::Participant own(test_participant(55, "stand-in-actuators"));
+  bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> out(
+      own, bus::topic::kActuatorCommand, own.stream_profile());
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (out.matched() < 1 && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GE(out.matched(), 1u);
+  msg::ActuatorCommand c;
+  double t = 0;
+  unsigned long long seq = 0;
+  const auto send = [&](unsigned long long sq, double time, const platform::Lengths& l) {
+    c.header().seq(sq);
+    c.header().sample_time_s(time);
+    c.length(l);
+    out.write(c);
+  };
+  // Neutral commands at 500 Hz until `pred` holds of the newest state (or `seconds` pass).
+  const auto send_until = [&](const std::function<bool(const msg::PlatformState&)>& pred,
+                              double seconds, int extra_per_tick) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+      send(++seq, t += 0.002, g.neutral);
+      if (extra_per_tick > 0) send(seq, t + 0.0005, g.neutral);      // a repeat
+      if (extra_per_tick > 1) send(seq - 50, t + 0.001, g.neutral);  // gone back
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      ins.drain();
+      if (!ins.history().empty() && pred(ins.history().back())) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(send_until(
+      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 300; }, 30,
+      0))
+      << "the base did not engage on the stand-in's commands";
+  const std::size_t from = ins.history().size();
+  send_until([](const msg::PlatformState&) { return false; }, 0.8, 2);  // 400 of each
+  seq += 10;                                                            // ten lost
+  ASSERT_TRUE(
+      send_until([](const msg::PlatformState& x) { return x.lost_commands() >= 10; }, 5, 0));
+  const msg::PlatformState st = ins.history().back();
+  EXPECT_EQ(st.mode(), 2) << service::text_of(st.fault());
+  EXPECT_EQ(st.faults(), 0u);
+  EXPECT_GT(st.out_of_sequence_commands(), 600u);  // of 800, on a best-effort stream
+  EXPECT_GE(st.lost_commands(), 10u);
+  unsigned long long last = 0, backwards = 0;
+  for (std::size_t k = from; k < ins.history().size(); ++k) {
+    const msg::PlatformState& x = ins.history()[k];
+    for (std::size_t i = 0; i < x.taken_count(); ++i) {
+      backwards += x.taken_seq()[i] <= last;
+      last = x.taken_seq()[i];
+    }
+  }
+  EXPECT_EQ(backwards, 0u) << "the base took a repeated or backward command";
+  platform::Lengths jump = g.neutral;
+  jump[2] += 0.05;
+  send(++seq, t += 0.002, jump);
+  msg::PlatformState fault;
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
+                             std::chrono::seconds(5), &fault));
+  EXPECT_EQ(service::text_of(fault.fault()), "actuator command jumps faster than the base moves");
+  EXPECT_EQ(fault.jump_commands(), 1u);
+}
+
 // No writer or reader uses data sharing (every profile turns it off): nothing waits on a dead
 // reader's lock, and a process killed with -9 leaves no fast_datasharing_* segment in /dev/shm.
 TEST(Suite, ProcessesKilledLeaveNothingInDevShm) {

@@ -16,6 +16,7 @@
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/math/frames.hpp"
+#include "motioncue/washout/param_schema.hpp"
 #include "suite_fixture.hpp"
 
 namespace motioncue::test {
@@ -204,6 +205,92 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
   EXPECT_NE(r.output.find("present 0            target 0"), std::string::npos) << r.output;
   r = run_command(console(28, "get sway_roll.P10"));
   EXPECT_NE(r.output.find("present 1            target 1"), std::string::npos) << r.output;
+}
+
+// Names from a foreign writer never spread: a 1 MB parameter name, a 100 kB set name or source
+// in a request, and a 100 kB set name in targets are refused with reasons that quote at most 40
+// bytes of them, and neither the supervisor's set nor the washout's changes.
+TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
+  Suite s(56, "huge_names");
+  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  s.start_ready("washout", {"--params", washout_config("AW4G")});
+  bus::Participant foreign(test_participant(56, "foreign"));
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
+      foreign, bus::topic::kParamTargets, "state");
+  bus::Reader<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> sup_in(
+      foreign, bus::topic::kSupervisorStatus, "state");
+  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status_in(
+      foreign, bus::topic::kParamStatus, "state");
+  bus::Writer<msg::ParamRequest, msg::ParamRequestPubSubType> requests(
+      foreign, bus::topic::kParamRequest, "command");
+  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
+      foreign, bus::topic::kParamTargets, "state");
+  const auto wait = [](const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    do {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (std::chrono::steady_clock::now() < end);
+    return false;
+  };
+  msg::ParamTargets valid;
+  ASSERT_TRUE(wait([&] { return targets_in.take(valid); })) << "no targets from the supervisor";
+  ASSERT_TRUE(wait([&] { return requests.matched() >= 1 && targets_out.matched() >= 1; }));
+  msg::SupervisorStatus sup;
+  const auto answer = [&](unsigned long long id) {
+    return wait([&] { return sup_in.take(sup) && sup.last_request_id() == id; });
+  };
+  msg::ParamRequest r;
+  r.id(1);
+  r.kind(msg::ParamRequestKind::SET_ONE);
+  r.name(std::string(1'000'000, 'p'));
+  r.value(1);
+  r.source("test");
+  requests.write(r);
+  ASSERT_TRUE(answer(1));
+  EXPECT_FALSE(sup.last_request_accepted());
+  EXPECT_EQ(sup.last_request_reason(),
+            "unknown parameter 'pppppppppppppppppppppppppppppppppppppppp...' (1000000 bytes)");
+  r.id(2);
+  r.kind(msg::ParamRequestKind::SET_ALL);
+  r.set_name(std::string(100'000, 's'));
+  r.cost_order(valid.cost_order());
+  r.params(valid.params());
+  const auto& schema = washout::ParamSchema::instance();
+  for (auto& p : r.params()) p.value(p.value() / schema.find(p.name())->to_si);  // file units
+  requests.write(r);
+  ASSERT_TRUE(answer(2));
+  EXPECT_FALSE(sup.last_request_accepted());
+  EXPECT_EQ(sup.last_request_reason(),
+            "set name 'ssssssssssssssssssssssssssssssssssssssss...' (100000 bytes) is not 1 to 64 "
+            "printable characters");
+  r.id(3);
+  r.set_name("AW4G-copy");
+  r.source(std::string(100'000, 'x'));
+  requests.write(r);
+  ASSERT_TRUE(answer(3));
+  EXPECT_FALSE(sup.last_request_accepted());
+  EXPECT_LT(sup.last_request_reason().size(), 120u) << sup.last_request_reason().size();
+  EXPECT_EQ(sup.active_set(), "AW4G");
+  r.id(4);
+  r.source("test");
+  requests.write(r);       // the same, well named: applied (the requests above were not refused for
+  ASSERT_TRUE(answer(4));  // their content)
+  EXPECT_TRUE(sup.last_request_accepted()) << sup.last_request_reason();
+
+  msg::ParamTargets bad = valid;
+  bad.revision(valid.revision() + 100);
+  bad.set_name(std::string(100'000, 't'));
+  targets_out.write(bad);
+  msg::ParamStatus st;
+  ASSERT_TRUE(wait([&] {
+    return status_in.take(st) && st.rejected_reason().find("set name") != std::string::npos;
+  })) << "the washout did not refuse the targets";
+  EXPECT_EQ(st.rejected_reason(),
+            "revision " + std::to_string(bad.revision()) +
+                " refused: set name 'tttttttttttttttttttttttttttttttttttttttt...' (100000 bytes) "
+                "is not 1 to 64 printable characters");
+  EXPECT_LT(st.set_name().size(), 65u);
 }
 
 TEST(Console, TheEmergencyStopReachesThePlatformWithTheSupervisorDown) {

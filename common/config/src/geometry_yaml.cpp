@@ -38,7 +38,7 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
                       "servo", "profile", "command_timeout_s", "first_command_timeout_s"},
                      "");
   platform::Geometry g;
-  g.name = doc.text(root, "name", "name");
+  g.name = doc.name(root, "name", "name");
   joints(doc, root, "base_joints_m", g.base);
   joints(doc, root, "platform_joints_m", g.platform);
 

@@ -3,12 +3,68 @@
 #include "motioncue/config/yaml_util.hpp"
 #include "motioncue/offline/csv.hpp"
 
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+#include "motioncue/files/quote.hpp"
+
 namespace motioncue::config {
 
 namespace {
 
-double opt(const YamlDoc& doc, const YAML::Node& n, const std::string& key, double def) {
-  return n[key] ? doc.number(n, key, key) : def;
+// Every number a scenario file may give, declared once: its key, unit and bounds (closed
+// interval). Longer than kMaxDuration is refused: a track is generated whole before it is flown
+// (500 Hz: 0.9 M samples, about 90 MB, for 30 min); a session repeats a shorter one.
+struct Field {
+  const char* key;
+  const char* unit;
+  double lo, hi;
+};
+constexpr double kMaxDuration = 1800;
+constexpr Field kFields[] = {
+    {"duration_s", "s", 1, kMaxDuration},
+    {"airspeed_mps", "m/s", 20, 350},
+    {"bank_deg", "deg", -80, 80},
+    {"roll_rate_dps", "deg/s", 0.1, 60},
+    {"load_delta_g", "g", -2, 2},
+    {"start_altitude_m", "m", 10, 3000},
+    {"approach_s", "s", 0, 600},
+    {"flare_s", "s", 0.5, 30},
+    {"sink_rate_mps", "m/s", 0, 5},
+    {"bump_g", "g", 0, 3},
+    {"ground_s", "s", 5, 300},  // braking, then take-off
+    {"climb_s", "s", 0, 600},
+    // Dryden turbulence: sigma_w of severe turbulence is about 7 m/s (MIL-F-8785C).
+    {"intensity_mps", "m/s", 0, 10},
+    {"altitude_m", "m", 1, 3000},
+    {"seed", "", 0, 9007199254740992.0},  // 2^53: every whole number up to it is exact
+};
+
+const Field& field_of(const std::string& key) {
+  for (const Field& f : kFields)
+    if (key == f.key) return f;
+  throw std::logic_error("scenario field not declared: " + key);
+}
+
+// The number at `key` of `n` (or `def` when absent) within its declared bounds.
+double number(const YamlDoc& doc, const YAML::Node& n, const std::string& key, double def,
+              const std::string& prefix = "") {
+  const Field& f = field_of(key);
+  if (!n[key]) return def;
+  const double v = doc.number(n, key, prefix + key);
+  if (!(v >= f.lo && v <= f.hi)) {
+    std::ostringstream os;
+    os << std::setprecision(17) << "must be in [" << f.lo << ", " << f.hi << "]"
+       << (*f.unit ? " " : "") << f.unit;
+    doc.fail(n[key], prefix + key, os.str());
+  }
+  return v;
+}
+
+double required(const YamlDoc& doc, const YAML::Node& n, const std::string& key) {
+  if (!n[key]) doc.fail(n, key, "missing key");
+  return number(doc, n, key, 0);
 }
 
 offline::TurbulenceSpec turbulence(const YamlDoc& doc, const YAML::Node& root) {
@@ -17,15 +73,12 @@ offline::TurbulenceSpec turbulence(const YamlDoc& doc, const YAML::Node& root) {
   if (!n) return t;
   if (!n.IsMap()) doc.fail(n, "turbulence", "must be a mapping");
   doc.reject_unknown(n, {"intensity_mps", "altitude_m", "airspeed_mps", "seed"}, "turbulence.");
-  t.intensity = opt(doc, n, "intensity_mps", t.intensity);
-  t.altitude = opt(doc, n, "altitude_m", t.altitude);
-  t.airspeed = opt(doc, n, "airspeed_mps", t.airspeed);
-  const double seed = opt(doc, n, "seed", 1);
-  if (seed < 0 || seed != std::floor(seed))
-    doc.fail(n["seed"], "turbulence.seed", "must be a whole number >= 0");
+  t.intensity = number(doc, n, "intensity_mps", t.intensity, "turbulence.");
+  t.altitude = number(doc, n, "altitude_m", t.altitude, "turbulence.");
+  t.airspeed = number(doc, n, "airspeed_mps", t.airspeed, "turbulence.");
+  const double seed = number(doc, n, "seed", 1, "turbulence.");
+  if (seed != std::floor(seed)) doc.fail(n["seed"], "turbulence.seed", "must be a whole number");
   t.seed = static_cast<std::uint64_t>(seed);
-  if (!(t.intensity >= 0)) doc.fail(n["intensity_mps"], "turbulence.intensity_mps", "must be >= 0");
-  if (!(t.airspeed > 10)) doc.fail(n["airspeed_mps"], "turbulence.airspeed_mps", "must be > 10");
   return t;
 }
 
@@ -35,7 +88,7 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
   const YamlDoc doc = YamlDoc::load_file(path);
   const YAML::Node& root = doc.root();
   FlightScenario out;
-  out.name = doc.text(root, "name", "name");
+  out.name = doc.name(root, "name", "name");
   const std::string type = doc.text(root, "type", "type");
   if (type == "builtin") {
     doc.reject_unknown(root, {"name", "type", "formula"}, "");
@@ -54,18 +107,18 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
     m.kind = doc.text(root, "manoeuvre", "manoeuvre");
     if (m.kind != "turn-entries" && m.kind != "pushover-pullup")
       doc.fail(root["manoeuvre"], "manoeuvre",
-               "'" + m.kind + "' is not turn-entries or pushover-pullup");
-    m.airspeed = opt(doc, root, "airspeed_mps", m.airspeed);
-    m.bank = opt(doc, root, "bank_deg", m.bank / kDegToRad) * kDegToRad;
-    m.roll_rate = opt(doc, root, "roll_rate_dps", m.roll_rate / kDegToRad) * kDegToRad;
-    m.load_delta = opt(doc, root, "load_delta_g", m.load_delta);
-    out.flight = offline::make_manoeuvre(m, doc.number(root, "duration_s", "duration_s"), rate);
+               files::quoted(m.kind) + " is not turn-entries or pushover-pullup");
+    m.airspeed = number(doc, root, "airspeed_mps", m.airspeed);
+    m.bank = number(doc, root, "bank_deg", m.bank / kDegToRad) * kDegToRad;
+    m.roll_rate = number(doc, root, "roll_rate_dps", m.roll_rate / kDegToRad) * kDegToRad;
+    m.load_delta = number(doc, root, "load_delta_g", m.load_delta);
+    out.flight = offline::make_manoeuvre(m, required(doc, root, "duration_s"), rate);
   } else if (type == "approach") {
     doc.reject_unknown(root, {"name", "type", "duration_s", "turbulence", "start_altitude_m"}, "");
     offline::ApproachSpec a;
     a.turbulence = turbulence(doc, root);
-    a.start_altitude = opt(doc, root, "start_altitude_m", a.start_altitude);
-    out.flight = offline::make_approach(a, doc.number(root, "duration_s", "duration_s"), rate);
+    a.start_altitude = number(doc, root, "start_altitude_m", a.start_altitude);
+    out.flight = offline::make_approach(a, required(doc, root, "duration_s"), rate);
   } else if (type == "touch-and-go") {
     doc.reject_unknown(root,
                        {"name", "type", "turbulence", "approach_s", "flare_s", "sink_rate_mps",
@@ -73,14 +126,12 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
                        "");
     offline::TouchAndGoSpec tg;
     tg.turbulence = turbulence(doc, root);
-    tg.approach_time = opt(doc, root, "approach_s", tg.approach_time);
-    tg.flare_time = opt(doc, root, "flare_s", tg.flare_time);
-    tg.sink_rate = opt(doc, root, "sink_rate_mps", tg.sink_rate);
-    tg.bump = opt(doc, root, "bump_g", tg.bump);
-    tg.ground_time = opt(doc, root, "ground_s", tg.ground_time);
-    tg.climb_time = opt(doc, root, "climb_s", tg.climb_time);
-    if (tg.ground_time < 5)
-      doc.fail(root["ground_s"], "ground_s", "must be >= 5 (braking, then take-off)");
+    tg.approach_time = number(doc, root, "approach_s", tg.approach_time);
+    tg.flare_time = number(doc, root, "flare_s", tg.flare_time);
+    tg.sink_rate = number(doc, root, "sink_rate_mps", tg.sink_rate);
+    tg.bump = number(doc, root, "bump_g", tg.bump);
+    tg.ground_time = number(doc, root, "ground_s", tg.ground_time);
+    tg.climb_time = number(doc, root, "climb_s", tg.climb_time);
     out.flight = offline::make_touch_and_go(tg, rate);
   } else if (type == "csv") {
     doc.reject_unknown(root, {"name", "type", "file"}, "");
@@ -94,7 +145,7 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
         std::abs(1.0 / t.dt - rate) > 1e-9 * rate ? offline::resample(t, rate) : t);
   } else {
     doc.fail(root["type"], "type",
-             "'" + type + "' is not builtin, manoeuvre, approach, touch-and-go or csv");
+             files::quoted(type) + " is not builtin, manoeuvre, approach, touch-and-go or csv");
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "motioncue/config/yaml_util.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::config {
@@ -30,11 +31,11 @@ ParamSetFile parse_param_set(const std::string& text, const std::string& source,
   doc.reject_unknown(root, top, "");
 
   ParamSetFile out;
-  out.configuration = doc.text(root, "configuration", "configuration");
+  out.configuration = doc.name(root, "configuration", "configuration");
   const std::string order = doc.text(root, "cost_order", "cost_order");
   const auto parsed_order = washout::parse_cost_order(order);
   if (!parsed_order)
-    doc.fail(root["cost_order"], "cost_order", "'" + order + "' is not 2, 4, 6 or PL");
+    doc.fail(root["cost_order"], "cost_order", files::quoted(order) + " is not 2, 4, 6 or PL");
   out.params.cost_order = *parsed_order;
 
   std::map<std::string, YAML::Node> sections;

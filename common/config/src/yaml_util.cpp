@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include "motioncue/files/quote.hpp"
 
 namespace motioncue::config {
 
@@ -63,9 +64,9 @@ double YamlDoc::number(const YAML::Node& parent, const std::string& key,
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    fail(n, field, "'" + n.Scalar() + "' is not a number");
+    fail(n, field, files::quoted(n.Scalar()) + " is not a number");
   }
-  if (!std::isfinite(v)) fail(n, field, "'" + n.Scalar() + "' is not a finite number");
+  if (!std::isfinite(v)) fail(n, field, files::quoted(n.Scalar()) + " is not a finite number");
   return v;
 }
 
@@ -77,11 +78,22 @@ std::string YamlDoc::text(const YAML::Node& parent, const std::string& key,
   return n.Scalar();
 }
 
+std::string YamlDoc::name(const YAML::Node& parent, const std::string& key,
+                          const std::string& field) const {
+  std::string s = text(parent, key, field);
+  if (!files::plain_name(s, kMaxName))
+    fail(parent[key], field,
+         files::quoted(s) + " is not a name: 1 to " + std::to_string(kMaxName) +
+             " printable ASCII characters");
+  return s;
+}
+
 void YamlDoc::reject_unknown(const YAML::Node& node, const std::set<std::string>& allowed,
                              const std::string& prefix) const {
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string k = it->first.Scalar();
-    if (!allowed.count(k)) fail(it->first, prefix + k, "unknown key");
+    if (!allowed.count(k))
+      fail(it->first, prefix + (files::plain_name(k) ? k : files::quoted(k)), "unknown key");
   }
 }
 

@@ -61,7 +61,8 @@ double smoothstep5(double u) {
 
 }  // namespace
 
-MotionBase::MotionBase(const Geometry& g, ActuatorDriver& driver) : g_(g), driver_(driver), fk_(g) {
+MotionBase::MotionBase(const Geometry& g, ActuatorDriver& driver)
+    : g_(g), driver_(driver), fk_(g), cmd_fk_(g) {
   lim_.max_velocity = g.max_velocity;
   lim_.max_acceleration = g.max_acceleration;
   lim_.jerk = g.profile.brake_jerk;
@@ -200,17 +201,37 @@ void MotionBase::command(const BaseCommand& c) {
   // any faster arrival at once and a slower one at 1 ms per second (clock drift).
   const double latency = now_ - c.sample_time;
   latency_ = derive ? std::min(latency, latency_) : latency;
+  cmd_wrong_ = nullptr;
   for (std::size_t i = 0; i < kNumActuators; ++i) {
-    const double v =
-        derive ? std::clamp((c.length[i] - cmd_.length[i]) / dt, -g_.max_velocity, g_.max_velocity)
-               : 0.0;
+    const double raw = derive ? (c.length[i] - cmd_.length[i]) / dt : 0.0;
+    if (std::abs(raw) > kJumpFactor * g_.max_velocity + kJumpSlack)
+      cmd_wrong_ = "actuator command jumps faster than the base moves";
+    const double v = std::clamp(raw, -g_.max_velocity, g_.max_velocity);
     cmd_a_[i] =
         derive ? std::clamp((v - cmd_v_[i]) / dt, -g_.max_acceleration, g_.max_acceleration) : 0.0;
     cmd_v_[i] = v;
   }
+  if (cmd_wrong_) ++st_.jump_commands;
+  if (in_stroke(c.length) && !forms_pose(c.length)) {
+    cmd_wrong_ = "actuator lengths form no pose";
+    ++st_.unformed_commands;
+  }
   cmd_ = c;
   have_cmd_ = true;
   cmd_age_ = 0;
+}
+
+bool MotionBase::in_stroke(const Lengths& l) const {
+  for (double x : l)
+    if (!(x >= g_.min_length && x <= g_.max_length)) return false;
+  return true;
+}
+
+bool MotionBase::forms_pose(const Lengths& l) {
+  // From the previous command's pose (two or three iterations in a stream), else from neutral.
+  if (cmd_fk_.solve(l).converged) return true;
+  cmd_fk_.reset();
+  return cmd_fk_.solve(l).converged;
 }
 
 void MotionBase::watch_commands() {
@@ -230,10 +251,10 @@ void MotionBase::watch_commands() {
     fault("non-finite actuator command");
   } else if (cmd_age_ > g_.command_timeout) {
     fault("actuator commands stopped");
-  } else {
-    for (double l : cmd_.length)
-      if (!(l >= g_.min_length && l <= g_.max_length))
-        return fault("actuator command outside the stroke");
+  } else if (!in_stroke(cmd_.length)) {
+    fault("actuator command outside the stroke");
+  } else if (cmd_wrong_) {
+    fault(cmd_wrong_);
   }
 }
 

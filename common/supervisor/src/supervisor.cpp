@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "motioncue/files/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::supervisor {
@@ -37,7 +38,7 @@ Result Supervisor::check(const washout::WashoutParams& p) const {
 
 Result Supervisor::set_one(const std::string& name, double value) {
   const auto* spec = washout::ParamSchema::instance().find(name);
-  if (spec == nullptr) return {false, "unknown parameter '" + name + "'"};
+  if (spec == nullptr) return {false, "unknown parameter " + files::quoted(name)};
   if (!std::isfinite(value)) return {false, name + ": is not a finite number"};
   washout::WashoutParams candidate = target_.params;
   spec->ref(candidate) = value * spec->to_si;

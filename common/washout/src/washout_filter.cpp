@@ -12,8 +12,9 @@ namespace {
 
 constexpr std::size_t kX = 0, kY = 1, kZ = 2;
 
-bool finite(const Vec3& v) {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+// Every component within [-m, m] (false for NaN too).
+bool within(const Vec3& v, double m) {
+  return std::abs(v[0]) <= m && std::abs(v[1]) <= m && std::abs(v[2]) <= m;
 }
 
 }  // namespace
@@ -45,7 +46,8 @@ void WashoutFilter::set_params(const WashoutParams& params) {
 }
 
 bool WashoutFilter::step(const WashoutInput& in, double dt) {
-  if (!finite(in.f_AA) || !finite(in.w_AA) || !std::isfinite(dt) || !(dt > 0)) {
+  if (!within(in.f_AA, kMaxSpecificForce) || !within(in.w_AA, kMaxRate) || !std::isfinite(dt) ||
+      !(dt > 0)) {
     ++rejected_;
     return false;
   }

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "motioncue/dds/runtime.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::service {
@@ -88,6 +89,8 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const plat
   s.invalid_steps(b.invalid_steps);
   s.stale_commands(b.stale_commands);
   s.stream_restarts(b.stream_restarts);
+  s.jump_commands(b.jump_commands);
+  s.unformed_commands(b.unformed_commands);
 }
 
 void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) {
@@ -99,12 +102,18 @@ void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) 
   }
 }
 
+bool plain_name(const std::string& what, const std::string& name, std::string* why) {
+  if (files::plain_name(name, 64)) return true;
+  if (why) *why = what + " " + files::quoted(name) + " is not 1 to 64 printable characters";
+  return false;
+}
+
 bool params_from(const std::vector<msg::Param>& in, const std::string& cost_order,
                  washout::WashoutParams& out, std::string* why) {
   const auto& schema = washout::ParamSchema::instance();
   const auto order = washout::parse_cost_order(cost_order);
   if (!order) {
-    if (why) *why = "cost order '" + cost_order + "' is not 2, 4, 6 or PL";
+    if (why) *why = "cost order " + files::quoted(cost_order) + " is not 2, 4, 6 or PL";
     return false;
   }
   washout::WashoutParams p;
@@ -113,7 +122,7 @@ bool params_from(const std::vector<msg::Param>& in, const std::string& cost_orde
   for (const auto& m : in) {
     const auto* spec = schema.find(m.name());
     if (spec == nullptr) {
-      if (why) *why = "unknown parameter '" + m.name() + "'";
+      if (why) *why = "unknown parameter " + files::quoted(m.name());
       return false;
     }
     if (seen[m.name()]) {

@@ -91,7 +91,26 @@ TEST(ScenarioYaml, EveryShippedScenarioLoadsAndBadFilesNameTheLine) {
   EXPECT_EQ(error_of("name: x\ntype: approach\nduration_s: 10\nwind: 3\n"),
             bad + ":4: wind: unknown key");
   EXPECT_EQ(error_of("name: x\ntype: approach\nduration_s: 10\nturbulence: {seed: -1}\n"),
-            bad + ":4: turbulence.seed: must be a whole number >= 0");
+            bad + ":4: turbulence.seed: must be in [0, 9007199254740992]");
+  EXPECT_EQ(error_of("name: x\ntype: approach\nduration_s: 10\nturbulence: {seed: 1.5}\n"),
+            bad + ":4: turbulence.seed: must be a whole number");
+  // Every number within its declared bounds: no bad_alloc, no hang, no 1e298 m/s^2.
+  EXPECT_EQ(error_of("name: x\ntype: approach\nduration_s: 1e12\n"),
+            bad + ":3: duration_s: must be in [1, 1800] s");
+  EXPECT_EQ(error_of("name: x\ntype: approach\nduration_s: -5\n"),
+            bad + ":3: duration_s: must be in [1, 1800] s");
+  EXPECT_EQ(error_of("name: x\ntype: manoeuvre\nmanoeuvre: turn-entries\nduration_s: 2e5\n"),
+            bad + ":4: duration_s: must be in [1, 1800] s");
+  EXPECT_EQ(error_of("name: x\ntype: manoeuvre\nmanoeuvre: turn-entries\n"),
+            bad + ":1: duration_s: missing key");
+  EXPECT_EQ(error_of("name: x\ntype: touch-and-go\nturbulence: {intensity_mps: 1e300}\n"),
+            bad + ":3: turbulence.intensity_mps: must be in [0, 10] m/s");
+  EXPECT_EQ(error_of("name: x\ntype: touch-and-go\nground_s: 2\n"),
+            bad + ":3: ground_s: must be in [5, 300] s");
+  EXPECT_EQ(error_of("name: " + std::string(100000, 'n') + "\ntype: approach\n"),
+            bad +
+                ":1: name: 'nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn...' (100000 bytes) is not a "
+                "name: 1 to 64 printable ASCII characters");
   EXPECT_NE(
       error_of("name: x\ntype: csv\nfile: missing.csv\n").find("missing.csv: cannot open file"),
       std::string::npos);

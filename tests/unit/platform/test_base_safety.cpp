@@ -159,6 +159,7 @@ TEST(BaseSafety, RandomCommandsAndModeChangesAtAnyTickKeepEveryLimit) {
   std::uniform_real_distribution<double> u(0, 1);
   const double span = g.max_length - g.min_length;
   int runs = 0, failed = 0, stops = 0;
+  std::uint64_t refused = 0;  // what the actuator block sent is never refused as a jump or no pose
   std::string first;
   for (; runs < 1500; ++runs) {
     Chain c(g, g.neutral);
@@ -202,6 +203,7 @@ TEST(BaseSafety, RandomCommandsAndModeChangesAtAnyTickKeepEveryLimit) {
       return !c.moving_mode() && c.rig.base.status().setpoint == park_lengths(g);
     };
     for (int k = 0; k < 5000 && !parked(); ++k) c.tick(raw);
+    refused += c.rig.base.status().jump_commands + c.rig.base.status().unformed_commands;
     if (c.rig.mon.violations() > 0 || !parked()) {
       if (failed < 8) std::printf("  %d: %s\n", runs, c.rig.mon.first_violation().c_str());
       if (failed++ == 0)
@@ -214,6 +216,7 @@ TEST(BaseSafety, RandomCommandsAndModeChangesAtAnyTickKeepEveryLimit) {
   std::printf("random runs: %d runs, %d mode changes and stops inside them, %d failed\n", runs,
               stops, failed);
   EXPECT_EQ(failed, 0) << first;
+  EXPECT_EQ(refused, 0u);
 }
 
 // A command waiting 5 cm off neutral when the base reaches ENGAGED is faded in: the setpoint's

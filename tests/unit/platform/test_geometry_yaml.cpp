@@ -42,9 +42,9 @@ TEST(GeometryYaml, ErrorsNameFileLineAndField) {
       "geo.yaml:29: actuator.min_length_m: neutral pose unreachable: actuator 1 length 0.881562 m "
       "outside [0.950000, 1.042000]");
   EXPECT_EQ(error_of("  max_length_m: 1.042", "  max_length_m: 0.7"),
-            "geo.yaml:30: actuator.max_length_m: must be greater than min_length_m");
+            "geo.yaml:30: actuator.max_length_m: must be greater than min_length_m, at most 10 m");
   EXPECT_EQ(error_of("  damping: 0.9", "  damping: -1"),
-            "geo.yaml:40: servo.damping: must be a positive number");
+            "geo.yaml:40: servo.damping: must be in (0, 5] (dimensionless)");
   EXPECT_EQ(error_of("  soft_zone_fraction: 0.2 ", "  soft_zone_fraction: 1.5 "),
             "geo.yaml:33: actuator.soft_zone_fraction: must be in (0, 1)");
   EXPECT_EQ(error_of("  bandwidth_hz: 12", "  bandwidth_hz: 12\n  gain: 3"),
@@ -64,6 +64,17 @@ TEST(GeometryYaml, ErrorsNameFileLineAndField) {
       std::string::npos);
   EXPECT_NE(error_of("  engage_fade_s: 1.0 ", "").find("profile.engage_fade_s: missing key"),
             std::string::npos);
+  // Bounds of a base of this class: a servo of 1 GHz would not be simulated, only aliased.
+  EXPECT_EQ(error_of("  bandwidth_hz: 12", "  bandwidth_hz: 1e9"),
+            "geo.yaml:39: servo.bandwidth_hz: must be in (0, 50] Hz");
+  EXPECT_EQ(error_of("  max_velocity_mps: 0.5 ", "  max_velocity_mps: 1e6 "),
+            "geo.yaml:31: actuator.max_velocity_mps: must be in (0, 5] m/s");
+  // A name that would spread into statuses and logs: refused, quoted in part only.
+  const std::string long_name(100000, 'x');
+  EXPECT_EQ(
+      error_of("name: default-hexapod", "name: " + long_name),
+      "geo.yaml:13: name: 'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx...' (100000 bytes) is not "
+      "a name: 1 to 64 printable ASCII characters");
 }
 
 }  // namespace

@@ -153,6 +153,91 @@ TEST(MotionBase, ACommandOutsideTheStrokeFaults) {
   EXPECT_EQ(r.base.status().mode, Mode::kFault);
 }
 
+// A stream the actuator block cannot have sent (it limits each length's speed): a jump of
+// 5 cm between two commands 2 ms apart (25 m/s) faults the base, counted, and it settles.
+TEST(MotionBase, ACommandJumpingFasterThanTheBaseMovesFaults) {
+  const Geometry g = testing::default_geometry();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  follow_for(r, 2.0);
+  EXPECT_EQ(r.base.status().jump_commands, 0u);  // a smooth stream is never one
+  Lengths jump = commanded(g, 0.5 + r.t);
+  jump[2] += 0.05;
+  r.base.command({jump, r.t});
+  r.tick();
+  EXPECT_EQ(r.base.status().fault, "actuator command jumps faster than the base moves");
+  EXPECT_EQ(r.base.status().jump_commands, 1u);
+  EXPECT_TRUE(r.run_until(Mode::kFault, 10));
+  for (int k = 0; k < 8000; ++k) r.tick();  // settles, every tick checked
+  EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
+  EXPECT_EQ(r.base.status().setpoint, park_lengths(g));
+}
+
+// Just above the speed limit but below the jump threshold: followed (the reference limits it).
+TEST(MotionBase, ACommandAtTheSpeedLimitIsFollowed) {
+  const Geometry g = testing::default_geometry();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  follow_for(r, 2.0);
+  Lengths l = commanded(g, 0.5 + r.t);
+  for (int k = 0; k < 100; ++k) {  // 7.5 cm at 0.75 m/s
+    if (k % 2 == 0) {
+      l[0] += 1.5 * g.max_velocity * 2 * kServoDt;
+      r.base.command({l, r.t});
+    }
+    r.tick();
+  }
+  EXPECT_EQ(r.base.status().mode, Mode::kEngaged) << r.base.status().fault;
+  EXPECT_EQ(r.base.status().jump_commands, 0u);
+  EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
+}
+
+// The default base with a long stroke (0.55 to 1.3 m): not every six lengths in it form a pose.
+Geometry long_stroke() {
+  Geometry g = testing::default_geometry();
+  g.min_length = 0.55;
+  g.max_length = 1.3;
+  EXPECT_TRUE(validate(g).empty());
+  return g;
+}
+
+// Six lengths inside the stroke need not form a pose. On a base of long stroke, one actuator at
+// its longest and five at their shortest form none (forward kinematics finds none from the
+// neutral pose nor from the last): refused with that reason, counted, and the base settles.
+TEST(MotionBase, LengthsThatFormNoPoseFault) {
+  const Geometry g = long_stroke();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  Lengths none;
+  none.fill(g.min_length);
+  none[0] = g.max_length;
+  r.base.command({none, r.t});
+  r.tick();
+  EXPECT_EQ(r.base.status().fault, "actuator lengths form no pose");
+  EXPECT_EQ(r.base.status().unformed_commands, 1u);
+  EXPECT_EQ(r.base.status().mode, Mode::kFault);
+  for (int k = 0; k < 8000; ++k) r.tick();
+  EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
+  EXPECT_EQ(r.base.status().setpoint, park_lengths(g));
+}
+
+// The same base follows lengths that do form a pose, far from the last one.
+TEST(MotionBase, LengthsOfAFarPoseAreFollowed) {
+  const Geometry g = long_stroke();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  Pose far;
+  far.S = Vec3(0.2, -0.15, 0.1);
+  far.beta = Vec3(0.3, -0.25, 0.4);
+  const Lengths l = inverse_kinematics(g, far);
+  for (int k = 0; k < 4000; ++k) {
+    if (k % 2 == 0) r.base.command({l, r.t});
+    r.tick();
+  }
+  EXPECT_EQ(r.base.status().mode, Mode::kEngaged) << r.base.status().fault;
+  EXPECT_EQ(r.base.status().unformed_commands, 0u);
+}
+
 TEST(MotionBase, StaleCommandsDoNotFeedTheWatchdog) {
   const Geometry g = testing::default_geometry();
   Rig r(g, g.neutral);

@@ -203,19 +203,23 @@ TEST(Adaptive, ASwitchToZeroSlopesReturnsPToItsReferenceAtTheDeclaredRate) {
   EXPECT_GE(k * kDt, need - 2 * kDt);
 }
 
-// Only a set that validate() refuses can drive the state non-finite (here an unlimited input on
-// a huge specific force: inf - inf in the gradient). The filter then resets to neutral and
-// counts it: no NaN stays in its state, and it works again at once.
+// Only a set that validate() refuses can drive the state non-finite (here, for one pass, an
+// unlimited input scaled by 1e300: inf - inf in the gradient). The filter then resets to neutral
+// and counts it: no NaN stays in its state, and it works again at once.
 TEST(Filter, ANonFiniteStateResetsTheFilterToNeutral) {
-  WashoutParams p = load("AW4G");
-  p[Pair::kSurgePitch].f_limit = INFINITY;  // refused by validate(), not by the filter
+  const WashoutParams p = load("AW4G");
+  WashoutParams bad = p;
+  bad[Pair::kSurgePitch].f_limit = INFINITY;  // refused by validate(), not by the filter
+  bad[Pair::kSurgePitch].K_t = 1e300;
   WashoutFilter f(p);
   for (int k = 0; k < 100; ++k) f.step(rich_input(k * kDt), kDt);
   EXPECT_EQ(f.resets(), 0u);
+  f.set_params(bad);
   WashoutInput huge = rich_input(0.2);
-  huge.f_AA[0] = 1e300;
+  huge.f_AA[0] = WashoutFilter::kMaxSpecificForce;
   EXPECT_TRUE(f.step(huge, kDt));
   EXPECT_EQ(f.resets(), 1u);
+  f.set_params(p);
   EXPECT_EQ(f.output().S, Vec3::Zero());
   EXPECT_EQ(f.output().beta, Vec3::Zero());
   for (std::size_t c = 0; c < kNumPairs; ++c) EXPECT_EQ(f.output().P[c], p.ch[c].P0);

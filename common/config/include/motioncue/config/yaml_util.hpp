@@ -29,6 +29,10 @@ class YamlDoc {
   double number(const YAML::Node& parent, const std::string& key, const std::string& field) const;
   std::string text(const YAML::Node& parent, const std::string& key,
                    const std::string& field) const;
+  // A name shown in statuses, logs and the console: 1 to kMaxName printable ASCII characters.
+  static constexpr std::size_t kMaxName = 64;
+  std::string name(const YAML::Node& parent, const std::string& key,
+                   const std::string& field) const;
   // Keys of `node` that are not in `allowed`: an error at the first of them.
   void reject_unknown(const YAML::Node& node, const std::set<std::string>& allowed,
                       const std::string& prefix) const;

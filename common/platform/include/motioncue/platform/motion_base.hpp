@@ -13,11 +13,13 @@
 // follows. It faults the base, which then settles on its own, when: no fresh command came within
 // first_command_timeout of entering ENGAGED; following, no fresh command came for
 // command_timeout (counted from its arrival); a command is
-// non-finite, outside the stroke or flagged faulty by its sender; the driver reports a fault or
-// non-finite feedback. A step with an invalid dt (not finite, below kMinStep, above
-// command_timeout) moves nothing, writes nothing and faults the base. The setpoint written is
-// always finite and inside the stroke: the last clamp that guarantees it is counted (it never
-// acts unless something above is wrong). Time comes in as dt; nothing here blocks.
+// non-finite, outside the stroke, flagged faulty by its sender, has lengths that form no pose
+// (forward kinematics finds none) or jumps from the one before faster than kJumpFactor times the
+// command speed limit (a stream the actuator block, which limits its speed, cannot have sent);
+// the driver reports a fault or non-finite feedback. A step with an invalid dt (not finite, below
+// kMinStep, above command_timeout) moves nothing, writes nothing and faults the base. The setpoint
+// written is always finite and inside the stroke: the last clamp that guarantees it is counted (it
+// never acts unless something above is wrong). Time comes in as dt; nothing here blocks.
 #pragma once
 
 #include <cstdint>
@@ -85,12 +87,14 @@ struct BaseStatus {
   DriverFeedback feedback;
   std::string fault;
   std::uint64_t faults = 0;
-  std::uint64_t clamps = 0;           // ticks in which the last clamp to the stroke acted
-  std::uint64_t brake_overrides = 0;  // actuator ticks in which the brake envelope overrode
-                                      // tracking (the base held itself off an end)
-  std::uint64_t invalid_steps = 0;    // steps refused for their dt
-  std::uint64_t stale_commands = 0;   // commands not after the previous one
-  std::uint64_t stream_restarts = 0;  // command streams followed anew (new epoch, time reset)
+  std::uint64_t clamps = 0;             // ticks in which the last clamp to the stroke acted
+  std::uint64_t brake_overrides = 0;    // actuator ticks in which the brake envelope overrode
+                                        // tracking (the base held itself off an end)
+  std::uint64_t invalid_steps = 0;      // steps refused for their dt
+  std::uint64_t stale_commands = 0;     // commands not after the previous one
+  std::uint64_t stream_restarts = 0;    // command streams followed anew (new epoch, time reset)
+  std::uint64_t unformed_commands = 0;  // commands whose lengths form no pose
+  std::uint64_t jump_commands = 0;      // commands faster than kJumpFactor x the speed limit
 };
 
 class MotionBase {
@@ -108,6 +112,10 @@ class MotionBase {
 
   // Shortest servo step accepted, s (the viability check runs the brake tick by tick).
   static constexpr double kMinStep = 2.5e-4;
+  // A command implying more than this times the command speed limit (plus kJumpSlack) from the
+  // previous one, over their sample times, is refused: the actuator block never sends one.
+  static constexpr double kJumpFactor = 2.0;
+  static constexpr double kJumpSlack = 0.05;  // m/s
 
   // One servo tick of dt seconds (constant for the guarantees of reference.hpp).
   const BaseStatus& step(double dt);
@@ -123,10 +131,13 @@ class MotionBase {
   void settle(Mode mode);
   void watch_commands();
   void follow(double dt);
+  bool in_stroke(const Lengths& l) const;
+  bool forms_pose(const Lengths& l);
 
   const Geometry& g_;
   ActuatorDriver& driver_;
   ForwardKinematics fk_;
+  ForwardKinematics cmd_fk_;  // the commands' own poses: do their lengths form one?
   BaseStatus st_;
   Pose pose_;
   bool pose_current_ = false;
@@ -141,6 +152,7 @@ class MotionBase {
   BaseCommand cmd_;
   Lengths cmd_v_{}, cmd_a_{};
   bool have_cmd_ = false;
+  const char* cmd_wrong_ = nullptr;        // why the followed command is not to be followed, if so
   static constexpr int kRestartAfter = 3;  // stale commands in a row, in order: a new stream
   int behind_ = 0;                         // such commands so far
   double behind_t_ = 0;                    // the last one's sample time

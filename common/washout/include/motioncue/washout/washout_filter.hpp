@@ -59,7 +59,13 @@ class WashoutFilter {
   const WashoutParams& params() const { return params_; }
   void set_pilot_head(const Vec3& r_p) { r_p_ = r_p; }
 
-  // One pass. Returns false, and changes nothing, if an input or dt is not finite or dt <= 0.
+  // Inputs beyond these are no aircraft's (10 g; 570 deg/s): refused like non-finite ones, so a
+  // wild upstream value (turbulence of 1e300 m/s) never reaches the filter's state.
+  static constexpr double kMaxSpecificForce = 100;  // m/s^2, each axis
+  static constexpr double kMaxRate = 10;            // rad/s, each axis
+
+  // One pass. Returns false, and changes nothing, if an input is not finite or beyond the bounds
+  // above, or dt is not finite or dt <= 0.
   // A pass whose state comes out non-finite (only parameters that validate() refuses can do
   // that) resets the filter to neutral and counts it in resets(): the state never holds a NaN.
   bool step(const WashoutInput& in, double dt);

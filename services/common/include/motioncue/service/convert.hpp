@@ -53,6 +53,10 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const plat
 void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p);
 // A complete, known set back into WashoutParams; false with the reason otherwise (nothing is
 // written to `out` then).
+// A name from a sample (a set's, a sender's) fit to be shown in statuses, logs and the console:
+// 1 to 64 printable ASCII characters. Otherwise false, and `why` quotes it in part.
+bool plain_name(const std::string& what, const std::string& name, std::string* why);
+
 bool params_from(const std::vector<msg::Param>& in, const std::string& cost_order,
                  washout::WashoutParams& out, std::string* why);
 
