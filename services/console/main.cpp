@@ -1,25 +1,43 @@
 // motioncue-console: the instructor station (the paper's menu, over DDS).
 //
-// Interactive (no subcommand): a status bar on the terminal's first line, always on screen
-// (motion mode, active set, pilot, schedule phase, rate limiting) and a bell every second while
-// any parameter is being rate limited; below it the menu: display or change any parameter, load
-// a complete set from file, store the complete set to file, engage, park, reset a fault, freeze
-// and resume the flight, fly another scenario.
-// Emergency shutdown as in the paper: Enter with no answer returns to the main menu; Enter with
-// no answer at the main menu stops the motion (EMERGENCY_STOP straight to the platform, not via
-// the supervisor) while the rest of the simulation goes on.
+// Interactive (no subcommand): a status bar on the terminal's first line, fitted to its width at
+// any size (items shortened, then dropped, least important first: see status_items), redrawn
+// only when it changes or the terminal is resized; below it the menu. Every item shows its age
+// once its source has been silent for 2 s; a fault of the base or a lost platform raises an
+// alarm (highlighted, a bell each second) until acknowledged (a); an emergency stop is shown as
+// such until reset. A bell each second while a parameter is being rate limited (the paper's
+// auditory cue; m mutes it), with the ramp's time left on the bar.
+// Emergency shutdown as in the paper: Enter alone (an empty line) at the main menu stops the
+// motion (EMERGENCY_STOP straight to the platform, not via the supervisor) while the rest of the
+// simulation goes on; Enter alone in a submenu returns to the main menu. Ctrl-C cancels what is
+// pending (a prompt, a wait for an answer) and sends nothing new; engage asks for confirmation;
+// values are checked against the schema before they are sent.
 //
-// For scripts: status, list, get NAME, set NAME VALUE, load FILE, store FILE, engage, park,
-// estop, reset, freeze, resume, scenario NAME|FILE. Exit 0 done, 1 refused or failed (with the
-// reason), 2 bad usage, 3 no answer.
+// The terminal is driven with a few VT100 sequences (a scroll region below the bar, save and
+// restore of the cursor) and the terminal's own line editing: what DEC-compatible terminals and
+// tmux do alike, with no library between the safety-relevant keys and the console (ncurses
+// would take the whole screen and its own input model, readline its own Ctrl-C handling).
+//
+// For scripts: status, list, get NAME, set NAME VALUE, load FILE, store FILE [--force], engage,
+// park, estop, reset, freeze, resume, scenario NAME|FILE, history. Exit 0 done, 1 refused or
+// failed (with the reason), 2 bad usage, 3 no answer, 4 cancelled.
+#include <pwd.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cerrno>
+#include <climits>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -27,7 +45,9 @@
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/platform/motion_base.hpp"
+#include "motioncue/service/console_text.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/washout/param_schema.hpp"
@@ -37,8 +57,46 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-console";
+constexpr double kStaleS = 2.0;  // a source silent this long shows its age
 
-// Everything the console shows, refreshed from DDS by poll().
+// Ctrl-C in the interactive console: cancels what is pending (never quits, never stops the
+// motion by itself). SIGWINCH: the bar is fitted anew.
+std::atomic<bool> g_interrupted{false}, g_resized{false};
+extern "C" void on_interrupt(int) {
+  g_interrupted.store(true);
+}
+extern "C" void on_resize(int) {
+  g_resized.store(true);
+}
+
+// user@host: who this console is, for the supervisor's history and the platform's log.
+std::string whoami() {
+  char host[256] = "?";
+  ::gethostname(host, sizeof host - 1);
+  const passwd* pw = ::getpwuid(::getuid());
+  std::string user = pw ? pw->pw_name : std::to_string(::getuid());
+  std::string out = user + "@" + host;
+  return out.size() > 40 ? out.substr(0, 40) : out;
+}
+
+std::string clock_text(std::int64_t wall_ns, const char* format = "%H:%M:%S") {
+  const std::time_t t = static_cast<std::time_t>(wall_ns / 1'000'000'000);
+  std::tm tm{};
+  ::localtime_r(&t, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
+std::int64_t wall_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+using Clock = std::chrono::steady_clock;
+
+// Everything the console shows, refreshed from DDS by poll(), with when each source last spoke.
 struct View {
   msg::ParamTargets targets;
   msg::ParamStatus status;
@@ -47,9 +105,20 @@ struct View {
   msg::FlightPhase phase;
   bool have_targets = false, have_status = false, have_supervisor = false, have_platform = false,
        have_phase = false;
+  Clock::time_point status_at, supervisor_at, platform_at, phase_at;
   // The services this console has no DDS match with (but the platform: NO PLATFORM says it).
   std::string unseen;
 };
+
+// Seconds since `at`, or 0 when younger than kStaleS.
+double silent_s(Clock::time_point at, Clock::time_point now) {
+  const double s = std::chrono::duration<double>(now - at).count();
+  return s >= kStaleS ? s : 0.0;
+}
+
+std::string age_text(double s) {
+  return std::to_string(static_cast<long>(s)) + " s";
+}
 
 class Station {
  public:
@@ -62,26 +131,27 @@ class Station {
         phase_(part_, bus::topic::kFlightPhase, "state"),
         requests_(part_, bus::topic::kParamRequest, "command"),
         motion_(part_, bus::topic::kMotionCommand, "command"),
-        flight_(part_, bus::topic::kFlightCommand, "command") {
+        flight_(part_, bus::topic::kFlightCommand, "command"),
+        source_(std::string(kName) + " " + whoami()) {
     // Ids unique across console runs: wall-clock microseconds.
-    next_id_ =
-        static_cast<unsigned long long>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                            std::chrono::system_clock::now().time_since_epoch())
-                                            .count());
+    next_id_ = static_cast<unsigned long long>(wall_now_ns() / 1000);
   }
 
   void poll() {
     std::lock_guard<std::mutex> lk(m_);
+    const auto now = Clock::now();
     msg::ParamTargets t;
     while (targets_.take(t)) view_.targets = t, view_.have_targets = true;
     msg::ParamStatus s;
-    while (status_.take(s)) view_.status = s, view_.have_status = true;
+    while (status_.take(s)) view_.status = s, view_.have_status = true, view_.status_at = now;
     msg::SupervisorStatus ss;
-    while (supervisor_.take(ss)) view_.supervisor = ss, view_.have_supervisor = true;
+    while (supervisor_.take(ss))
+      view_.supervisor = ss, view_.have_supervisor = true, view_.supervisor_at = now;
     msg::PlatformState ps;
-    while (platform_.take(ps)) view_.platform = ps, view_.have_platform = true;
+    while (platform_.take(ps))
+      view_.platform = ps, view_.have_platform = true, view_.platform_at = now;
     msg::FlightPhase f;
-    while (phase_.take(f)) view_.phase = f, view_.have_phase = true;
+    while (phase_.take(f)) view_.phase = f, view_.have_phase = true, view_.phase_at = now;
     view_.unseen.clear();
     for (const auto& [who, matched] : {std::pair<const char*, int>{"flight", phase_.matched()},
                                        {"washout", status_.matched()},
@@ -92,21 +162,24 @@ class Station {
     std::lock_guard<std::mutex> lk(m_);
     return view_;
   }
-  // Polls until pred(view) or the timeout.
+  // Polls until pred(view), the timeout, or a Ctrl-C (false for both).
   bool wait(const std::function<bool(const View&)>& pred, std::chrono::milliseconds timeout,
             std::chrono::milliseconds every = std::chrono::milliseconds(10)) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
+    const auto end = Clock::now() + timeout;
     do {
       poll();
       if (pred(view())) return true;
+      if (g_interrupted) return false;
       std::this_thread::sleep_for(every);
-    } while (std::chrono::steady_clock::now() < end);
+    } while (Clock::now() < end);
     return false;
   }
   // How long the last command's acknowledgement took from its write, ms (polled every ms).
   double last_ack_ms() const { return last_ack_ms_; }
+  // Said when an answer is slow in coming (the interactive console shows it).
+  void on_waiting(std::function<void(const std::string&)> f) { waiting_ = std::move(f); }
 
-  // A parameter request, acked by the supervisor: 0 applied, 1 refused, 3 no answer.
+  // A parameter request, acked by the supervisor: 0 applied, 1 refused, 3 no answer, 4 cancelled.
   int request(msg::ParamRequest r, std::string* reason) {
     return send_acked(requests_, r, "supervisor", reason, [](const View& v, unsigned long long id) {
       return v.have_supervisor && v.supervisor.last_request_id() == id
@@ -116,7 +189,7 @@ class Station {
     });
   }
   // A flight command to the flight model (freeze, resume, scenario: a file on its computer or
-  // a name in its configs/scenarios/): 0 done, 1 refused, 3 no answer.
+  // a name in its configs/scenarios/).
   int flight(msg::FlightCommandKind kind, const std::string& scenario, std::string* reason) {
     msg::FlightCommand c;
     c.kind(kind);
@@ -128,7 +201,7 @@ class Station {
                  : std::nullopt;
     });
   }
-  // A motion command to the platform directly: 0 done, 1 refused, 3 no answer.
+  // A motion command to the platform directly.
   int motion(msg::MotionCommandKind kind, std::string* reason) {
     msg::MotionCommand c;
     c.kind(kind);
@@ -143,50 +216,65 @@ class Station {
         },
         /*resend=*/true);
   }
+  const std::string& source() const { return source_; }
 
  private:
   // Sends `m` with a fresh id to `who` and waits up to 5 s for its ack, found in the view by
-  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer. With `resend` (motion commands: the
-  // platform answers a repeat of a command it has carried out without carrying it out again),
-  // sends it again every 200 ms until it sees the answer: a write can reach only the readers
-  // matched so far (another reader of the topic may have matched before the platform), and a
-  // flood of other commands can overwrite the answer before it is seen.
+  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer, 4 cancelled by Ctrl-C (before the
+  // write: nothing was sent; after it: the answer was not waited for). With `resend` (motion
+  // commands: the platform answers a repeat of a command it has carried out without carrying it
+  // out again), sends it again every 200 ms until it sees the answer: a write can reach only the
+  // readers matched so far, and a flood of other commands can overwrite the answer.
   template <class W, class M, class Ack>
   int send_acked(W& w, M& m, const std::string& who, std::string* reason, const Ack& ack,
                  bool resend = false) {
     m.id(++next_id_);
-    m.source(kName);
-    if (!wait_match(w)) return no_answer(reason, "no " + who);
-    const auto sent = std::chrono::steady_clock::now();
+    m.source(source_);
+    if (!wait_match(w, who)) {
+      if (g_interrupted) return finish(reason, 4, "cancelled: nothing was sent");
+      return finish(reason, 3, "no " + who + " to be seen (no DDS match in 10 s)");
+    }
+    const auto sent = Clock::now();
     const auto end = sent + std::chrono::seconds(5);
     const unsigned long long id = m.id();
     std::optional<std::pair<bool, std::string>> answer;
+    bool told = false;
     do {
       w.write(m);
       wait([&](const View& v) { return (answer = ack(v, id)).has_value(); },
-           resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(5000),
+           resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(500),
            std::chrono::milliseconds(1));
-    } while (!answer && std::chrono::steady_clock::now() < end);
-    if (!answer) return no_answer(reason, "the " + who + " did not answer");
-    last_ack_ms_ =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
-    *reason = answer->second;
-    return answer->first ? 0 : 1;
+      if (!answer && !told && waiting_) {
+        waiting_("  sent; waiting for the " + who + "'s answer (Ctrl-C stops waiting)\n");
+        told = true;
+      }
+    } while (!answer && !g_interrupted && Clock::now() < end);
+    if (!answer && g_interrupted)
+      return finish(reason, 4,
+                    "cancelled: sent, but its answer was not waited for (it may be carried out)");
+    if (!answer) return finish(reason, 3, "the " + who + " did not answer within 5 s");
+    last_ack_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+    return finish(reason, answer->first ? 0 : 1, answer->second);
   }
   // Up to 10 s: discovery with DDS Security (an authentication handshake with each peer) on a
   // busy computer took more than 5.
   template <class W>
-  bool wait_match(W& w) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool wait_match(W& w, const std::string& who) {
+    const auto end = Clock::now() + std::chrono::seconds(10);
+    bool told = false;
     while (w.matched() < 1) {
-      if (std::chrono::steady_clock::now() > end) return false;
+      if (Clock::now() > end || g_interrupted) return false;
+      if (!told && waiting_ && Clock::now() > end - std::chrono::milliseconds(9500)) {
+        waiting_("  looking for the " + who + " (Ctrl-C cancels: nothing sent)\n");
+        told = true;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return true;
   }
-  static int no_answer(std::string* reason, const std::string& why) {
+  static int finish(std::string* reason, int rc, const std::string& why) {
     *reason = why;
-    return 3;
+    return rc;
   }
 
   bus::Participant part_;
@@ -198,10 +286,12 @@ class Station {
   bus::Writer<msg::ParamRequest, msg::ParamRequestPubSubType> requests_;
   bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> motion_;
   bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flight_;
+  std::string source_;
   std::mutex m_;
   View view_;
   unsigned long long next_id_ = 0;
   double last_ack_ms_ = 0;
+  std::function<void(const std::string&)> waiting_;
 };
 
 const washout::ParamSpec* spec_of(const std::string& name) {
@@ -216,34 +306,108 @@ std::optional<double> value_of(const std::vector<msg::Param>& params, const std:
   return std::nullopt;
 }
 
-std::string status_line(const View& v) {
-  std::string mode = v.have_platform
-                         ? platform::mode_name(static_cast<platform::Mode>(v.platform.mode()))
-                         : "NO PLATFORM";
-  if (v.have_platform && v.platform.fault()[0] != '\0')
-    mode += " (" + service::text_of(v.platform.fault()) + ")";
-  if (v.have_platform && v.platform.local_stop()) mode += " LOCAL STOP";
-  std::string s = "MOTION " + mode;
-  if (v.have_phase) s += " | flight " + v.phase.scenario() + (v.phase.frozen() ? " FROZEN" : "");
-  s += " | set " + (v.have_supervisor ? v.supervisor.active_set() : std::string("?"));
-  s += " | pilot " + (v.have_supervisor ? v.supervisor.pilot() : std::string("?"));
-  s += " | phase " + (v.have_supervisor ? v.supervisor.schedule_phase() : std::string("?"));
-  if (v.have_status && v.status.rate_limiting()) {
-    s += " | RATE LIMITING " + std::to_string(v.status.limited().size()) + ":";
-    for (std::size_t i = 0; i < v.status.limited().size() && i < 3; ++i)
-      s += " " + v.status.limited()[i];
-  } else {
-    s += v.have_status ? " | parameters in effect" : " | no washout";
+// Seconds the ramp still needs: the largest distance to target over the rate limit.
+double ramp_left_s(const View& v) {
+  double left = 0;
+  for (const std::string& n : v.status.limited()) {
+    const auto* s = spec_of(n);
+    const auto eff = value_of(v.status.effective(), n), tgt = value_of(v.targets.params(), n);
+    if (s && eff && tgt && s->rate_limit > 0)
+      left = std::max(left, std::abs(*tgt - *eff) / s->rate_limit);
   }
-  // Who cannot see whom (discovery): this console, and each service by its own status.
-  if (!v.unseen.empty()) s += " | CANNOT SEE " + v.unseen;
+  return left;
+}
+
+// What the console knows beyond the view: alarms seen and acknowledged, the bell muted.
+struct Alarms {
+  std::uint64_t raised = 0, acknowledged = 0;  // alarms raised so far, the last acknowledged
+  std::string text;                            // the latest alarm
+  bool muted = false;                          // the rate-limiting bell
+  bool was_fault = false, was_lost = false;
+  bool active() const { return raised > acknowledged; }
+  // Raises an alarm on a new fault of the base or a platform gone silent.
+  void update(const View& v, Clock::time_point now) {
+    const bool fault = v.have_platform && v.platform.mode() == 4;
+    const bool lost = v.have_platform && silent_s(v.platform_at, now) > 0;
+    if (fault && !was_fault) {
+      ++raised;
+      text = "ALARM base FAULT at " + clock_text(wall_now_ns()) + ": " +
+             service::text_of(v.platform.fault());
+    }
+    if (lost && !was_lost) {
+      ++raised;
+      text = "ALARM platform lost at " + clock_text(wall_now_ns());
+    }
+    was_fault = fault;
+    was_lost = lost;
+  }
+};
+
+// The status bar's items in order, each with its rank (0 the most important): the motion mode
+// and an alarm, then rate limiting, the set, what this console cannot see, the flight, the
+// pilot, the schedule phase, and what the services cannot see.
+std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock::time_point now) {
+  std::vector<service::BarItem> items;
+  if (!v.have_platform) {
+    items.push_back({"MOTION ? (NO PLATFORM)", "NO PLATFORM", 0});
+  } else {
+    const std::string mode = platform::mode_name(static_cast<platform::Mode>(v.platform.mode()));
+    std::string full = "MOTION " + mode, brief = mode;
+    if (v.platform.emergency_stop()) full += " EMERGENCY STOP (6: reset)", brief += " ESTOP";
+    if (v.platform.fault()[0] != '\0') full += " (" + service::text_of(v.platform.fault()) + ")";
+    if (v.platform.local_stop()) full += " LOCAL STOP", brief += " LOCAL STOP";
+    if (const double s = silent_s(v.platform_at, now); s > 0)
+      full += ", PLATFORM SILENT " + age_text(s), brief = mode + "? " + age_text(s);
+    items.push_back({full, brief, 0});
+  }
+  if (a.active()) items.push_back({a.text + " (a: acknowledge)", "ALARM (a)", 0});
+  if (v.have_status && v.status.rate_limiting()) {
+    const double left = ramp_left_s(v);
+    std::string names;
+    for (std::size_t i = 0; i < v.status.limited().size() && i < 3; ++i)
+      names += (i ? " " : "") + v.status.limited()[i];
+    const std::string n = std::to_string(v.status.limited().size());
+    const std::string when = std::to_string(static_cast<long>(std::ceil(left))) + " s left";
+    items.push_back(
+        {"RATE LIMITING " + n + " (" + names + "), " + when + (a.muted ? ", muted" : ""),
+         "RAMP " + when, 0});
+  } else if (v.have_status) {
+    items.push_back({"parameters in effect", "", 4});
+  } else {
+    items.push_back({"no washout", "", 4});
+  }
+  if (v.have_status && silent_s(v.status_at, now) > 0)
+    items.push_back({"washout silent " + age_text(silent_s(v.status_at, now)), "", 3});
+  if (v.have_supervisor) {
+    const std::string set = v.supervisor.active_set() + (v.supervisor.modified() ? "*" : "");
+    const double s = silent_s(v.supervisor_at, now);
+    items.push_back({"set " + set + (v.supervisor.modified() ? " (modified)" : "") +
+                         (s > 0 ? ", SUPERVISOR SILENT " + age_text(s) : ""),
+                     set + (s > 0 ? "? " + age_text(s) : ""), 1});
+  } else {
+    items.push_back({"set ? (no supervisor)", "set ?", 1});
+  }
+  if (!v.unseen.empty()) items.push_back({"CANNOT SEE " + v.unseen, "CANNOT SEE", 2});
+  if (v.have_phase) {
+    const double s = silent_s(v.phase_at, now);
+    const bool frozen = v.phase.frozen();
+    items.push_back({"flight " + v.phase.scenario() + (frozen ? " FROZEN" : "") +
+                         (s > 0 ? ", silent " + age_text(s) : ""),
+                     frozen ? "FROZEN" : "", 5});
+  }
+  if (v.have_supervisor) {
+    items.push_back({"pilot " + v.supervisor.pilot(), "", 6});
+    const std::string ph = v.supervisor.schedule_phase();
+    items.push_back({"phase " + (ph.empty() ? std::string("(no schedule)") : ph), "", 7});
+  }
+  // Who cannot see whom (discovery), by each service's own status.
   const auto peer_unseen = [&](const char* who, const std::string& unseen) {
-    if (!unseen.empty()) s += std::string(" | ") + who + " cannot see " + unseen;
+    if (!unseen.empty()) items.push_back({std::string(who) + " cannot see " + unseen, "", 8});
   };
   if (v.have_platform) peer_unseen("platform", service::text_of(v.platform.unseen()));
   if (v.have_phase) peer_unseen("flight", v.phase.unseen());
   if (v.have_status) peer_unseen("washout", v.status.unseen());
-  return s;
+  return items;
 }
 
 washout::WashoutParams params_of(const msg::ParamTargets& t) {
@@ -253,24 +417,51 @@ washout::WashoutParams params_of(const msg::ParamTargets& t) {
   return p;
 }
 
+std::string answer_prefix(int rc) {
+  return rc == 1 ? "refused: " : rc == 3 ? "no answer: " : rc == 4 ? "" : "";
+}
+
 // ---- the actions, shared by the subcommands and the menu ----
 
-int do_set(Station& st, const std::string& name, const std::string& text, std::ostream& out) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') {
-    out << "refused: '" << text << "' is not a number\n";
+int do_set(Station& st, const std::string& typed, const std::string& text, std::ostream& out) {
+  const service::NameMatch match = service::match_param(typed);
+  if (!match.spec) {
+    out << "refused: unknown parameter " << files::quoted(typed);
+    if (!match.suggestions.empty()) {
+      out << "; did you mean";
+      for (const auto& n : match.suggestions) out << " " << n;
+    }
+    out << "\n";
     return 1;
   }
+  const washout::ParamSpec& s = *match.spec;
+  std::string why;
+  const auto value = service::parse_value(text, s, &why);
+  if (!value) {
+    out << "refused: " << why << "\n";
+    return 1;
+  }
+  st.poll();
+  const auto before = value_of(st.view().targets.params(), s.name);
   msg::ParamRequest r;
   r.kind(msg::ParamRequestKind::SET_ONE);
-  r.name(name);
-  r.value(v);
+  r.name(s.name);
+  r.value(*value);
   std::string reason;
   const int rc = st.request(r, &reason);
-  out << (rc == 0 ? "applied: " + name + " = " + text + " (ramping at its rate limit)"
-                  : "refused: " + reason)
-      << "\n";
+  if (rc == 0) {
+    out << "applied: " << s.name << " = " << service::format_value(*value) << " "
+        << service::unit_label(s.unit);
+    if (before) {
+      const double t = std::abs(*value - *before) / s.rate_limit;
+      out << " (was " << service::format_value(*before) << "; ramping at "
+          << service::format_value(s.rate_limit) << " per second, about "
+          << service::format_value(std::round(t * 10) / 10) << " s)";
+    }
+    out << "\n";
+  } else {
+    out << answer_prefix(rc) << reason << "\n";
+  }
   return rc;
 }
 
@@ -287,42 +478,73 @@ int do_load(Station& st, const std::string& path, std::ostream& out) {
   r.set_name(f.configuration);
   r.cost_order(std::string(washout::cost_order_name(f.params.cost_order)));
   service::fill_params(r.params(), f.params);
-  for (auto& p : r.params()) p.value(p.value() / spec_of(p.name())->to_si);  // file units
+  for (auto& p : r.params())  // file units, exactly what the set file's values give in SI
+    p.value(config::file_value(p.value(), spec_of(p.name())->to_si));
   std::string reason;
   const int rc = st.request(r, &reason);
-  out << (rc == 0 ? "applied: set " + f.configuration + " from " + path : "refused: " + reason)
+  out << (rc == 0 ? "applied: set " + f.configuration + " from " + path
+                  : answer_prefix(rc) + reason)
       << "\n";
   return rc;
 }
 
-int do_store(Station& st, const std::string& path, std::ostream& out) {
-  if (!st.wait([](const View& v) { return v.have_targets; }, std::chrono::seconds(5))) {
+bool file_exists(const std::string& path) {
+  struct stat sb {};
+  return ::stat(path.c_str(), &sb) == 0;
+}
+
+// Stores the supervisor's target set with who stored it, when, from which set and whether it was
+// modified since. An existing file is replaced only with `force`.
+int do_store(Station& st, const std::string& path, bool force, std::ostream& out) {
+  if (file_exists(path) && !force) {
+    out << "not stored: " << path << " exists (store FILE --force replaces it)\n";
+    return 1;
+  }
+  if (!st.wait([](const View& v) { return v.have_targets && v.have_supervisor; },
+               std::chrono::seconds(5))) {
     out << "no answer: no supervisor\n";
     return 3;
   }
   const View v = st.view();
+  config::ParamSetFile f{v.targets.set_name(), params_of(v.targets), {}};
+  f.notes.push_back("stored by " + whoami() + " at " +
+                    clock_text(wall_now_ns(), "%Y-%m-%d %H:%M:%S %Z") + ", revision " +
+                    std::to_string(v.targets.revision()));
+  f.notes.push_back(
+      "base set " + v.targets.set_name() +
+      (v.supervisor.modified() ? ", modified since (changes below)" : ", unmodified"));
+  if (v.supervisor.modified()) {
+    // The changes since the set was last taken whole, from the supervisor's history.
+    std::vector<std::string> since;
+    for (const auto& c : v.supervisor.history()) {
+      if (c.what().rfind("set ", 0) == 0)
+        since.clear();
+      else
+        since.push_back("  " + c.what() + " by " + c.source() + " at " +
+                        clock_text(c.wall_time_ns()));
+    }
+    f.notes.insert(f.notes.end(), since.begin(), since.end());
+  }
   try {
-    config::store_param_set(path, {v.targets.set_name(), params_of(v.targets)});
+    config::store_param_set(path, f);
   } catch (const config::ConfigError& e) {
     out << "failed: " << e.what() << "\n";
     return 1;
   }
-  out << "stored: set " << v.targets.set_name() << " (revision " << v.targets.revision() << ") to "
-      << path << "\n";
+  out << "stored: set " << v.targets.set_name() << (v.supervisor.modified() ? " (modified)" : "")
+      << " (revision " << v.targets.revision() << ") to " << path << "\n";
   return 0;
 }
 
 int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostream& out) {
   std::string reason;
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   const int rc = st.motion(k, &reason);
-  const double total_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   char timing[96];  // from the write to the platform's acknowledgement, and with the wait for it
   std::snprintf(timing, sizeof timing, " (acknowledged %.1f ms after sending, %.0f ms in all)",
                 st.last_ack_ms(), total_ms);
-  out << (rc == 0 ? std::string(what) + timing : (rc == 1 ? "refused: " : "no answer: ") + reason)
-      << "\n";
+  out << (rc == 0 ? std::string(what) + timing : answer_prefix(rc) + reason) << "\n";
   return rc;
 }
 
@@ -330,22 +552,43 @@ int do_flight(Station& st, msg::FlightCommandKind k, const std::string& what, st
               const std::string& scenario = "") {
   std::string reason;
   const int rc = st.flight(k, scenario, &reason);
-  out << (rc == 0 ? what : (rc == 1 ? "refused: " : "no answer: ") + reason) << "\n";
+  out << (rc == 0 ? what : answer_prefix(rc) + reason) << "\n";
   return rc;
 }
 
 void describe(const View& v, const washout::ParamSpec& s, std::ostream& out) {
-  const auto eff = value_of(v.status.effective(), s.name),
-             tgt = value_of(v.targets.params(), s.name);
-  char buf[256];
-  std::snprintf(buf, sizeof buf,
-                "%-32s %-10s %-7s present %-12.6g target %-12.6g [%g, %g], %g %s/s", s.name.c_str(),
-                s.symbol.c_str(), s.unit.c_str(), eff ? *eff : NAN, tgt ? *tgt : NAN, s.min, s.max,
-                s.rate_limit, s.unit.c_str());
-  out << buf << "\n";
+  out << service::describe_param(s, value_of(v.status.effective(), s.name),
+                                 value_of(v.targets.params(), s.name));
 }
 
-int subcommand(Station& st, const std::vector<std::string>& w) {
+// Another pilot's profile (configs/pilots/NAME.yaml on the supervisor's computer): its set and
+// schedule, ramped in like any change.
+int do_pilot(Station& st, const std::string& name, std::ostream& out) {
+  msg::ParamRequest r;
+  r.kind(msg::ParamRequestKind::SELECT_PILOT);
+  r.name(name);
+  std::string reason;
+  const int rc = st.request(r, &reason);
+  out << (rc == 0 ? "pilot " + name + " selected: the set ramps in" : answer_prefix(rc) + reason)
+      << "\n";
+  return rc;
+}
+
+int do_history(Station& st, std::ostream& out) {
+  if (!st.wait([](const View& v) { return v.have_supervisor; }, std::chrono::seconds(5))) {
+    out << "no answer: no supervisor\n";
+    return 3;
+  }
+  const View v = st.view();
+  if (v.supervisor.history().empty()) out << "no change since the supervisor started\n";
+  for (const auto& c : v.supervisor.history())
+    out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  " << c.what() << "  by "
+        << c.who() << " (says " << c.source() << ")\n";
+  return 0;
+}
+
+int subcommand(Station& st, const cli::Args& args) {
+  const std::vector<std::string>& w = args.rest();
   const std::string& cmd = w[0];
   auto need = [&](std::size_t n) {
     if (w.size() != n + 1)
@@ -359,14 +602,19 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
         },
         std::chrono::seconds(3));
     const View v = st.view();
-    std::cout << status_line(v) << "\n";
+    std::cout << service::fit_bar(status_items(v, Alarms{}, Clock::now()), 10000) << "\n";
     return v.have_platform || v.have_supervisor ? 0 : 3;
   }
   if (cmd == "list" || cmd == "get") {
     need(cmd == "get" ? 1 : 0);
-    if (cmd == "get" && !spec_of(w[1])) {
-      std::cout << "unknown parameter '" << w[1] << "'\n";
-      return 1;
+    const washout::ParamSpec* one = nullptr;
+    if (cmd == "get") {
+      const service::NameMatch m = service::match_param(w[1]);
+      if (!m.spec) {
+        std::cout << "unknown parameter " << files::quoted(w[1]) << "\n";
+        return 1;
+      }
+      one = m.spec;
     }
     if (!st.wait([](const View& v) { return v.have_targets && v.have_status; },
                  std::chrono::seconds(5))) {
@@ -375,12 +623,14 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
     }
     const View v = st.view();
     for (const auto& s : washout::ParamSchema::instance().specs())
-      if (cmd == "list" || s.name == w[1]) describe(v, s, std::cout);
+      if (!one || &s == one) describe(v, s, std::cout);
     return 0;
   }
   if (cmd == "set") return need(2), do_set(st, w[1], w[2], std::cout);
   if (cmd == "load") return need(1), do_load(st, w[1], std::cout);
-  if (cmd == "store") return need(1), do_store(st, w[1], std::cout);
+  if (cmd == "store") return need(1), do_store(st, w[1], args.has("--force"), std::cout);
+  if (cmd == "history") return need(0), do_history(st, std::cout);
+  if (cmd == "pilot") return need(1), do_pilot(st, w[1], std::cout);
   if (cmd == "engage")
     return need(0), do_motion(st, msg::MotionCommandKind::ENGAGE, "engaging", std::cout);
   if (cmd == "park")
@@ -389,7 +639,7 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
     return need(0),
            do_motion(st, msg::MotionCommandKind::EMERGENCY_STOP, "MOTION STOPPED", std::cout);
   if (cmd == "reset")
-    return need(0), do_motion(st, msg::MotionCommandKind::RESET_FAULT, "fault reset", std::cout);
+    return need(0), do_motion(st, msg::MotionCommandKind::RESET_FAULT, "reset", std::cout);
   if (cmd == "freeze")
     return need(0), do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", std::cout);
   if (cmd == "resume")
@@ -398,17 +648,17 @@ int subcommand(Station& st, const std::vector<std::string>& w) {
     return need(1), do_flight(st, msg::FlightCommandKind::SCENARIO,
                               "scenario " + w[1] + " loaded: the cues fade to rest, then it starts",
                               std::cout, w[1]);
-  throw cli::UsageError("unknown subcommand '" + cmd + "' (see --help)");
+  throw cli::UsageError("unknown subcommand " + files::quoted(cmd) + " (see --help)");
 }
 
 // ---- interactive ----
 
+// The terminal: line 1 the status bar, lines 2.. a scroll region for the menu and answers.
 class Screen {
  public:
   explicit Screen(Station& st) : st_(st) {
-    winsize ws{};
-    rows_ = ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_row > 3 ? ws.ws_row : 24;
-    std::printf("\033[2J\033[2;%dr\033[2;1H", rows_);  // line 1 is the status bar; rows 2.. scroll
+    size();
+    std::printf("\033[2J\033[2;%dr\033[2;1H", rows_);
     std::fflush(stdout);
     thread_ = std::thread([this] { refresh(); });
   }
@@ -423,124 +673,290 @@ class Screen {
     std::fflush(stdout);
   }
   std::mutex& out_mutex() { return out_m_; }
+  Alarms alarms() {
+    std::lock_guard<std::mutex> lk(m_);
+    return alarms_;
+  }
+  void acknowledge() {
+    std::lock_guard<std::mutex> lk(m_);
+    alarms_.acknowledged = alarms_.raised;
+  }
+  bool toggle_mute() {
+    std::lock_guard<std::mutex> lk(m_);
+    return alarms_.muted = !alarms_.muted;
+  }
+  int columns() const { return cols_.load(); }
 
  private:
+  void size() {
+    winsize ws{};
+    const bool ok = ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0;
+    rows_ = ok && ws.ws_row > 3 ? ws.ws_row : 24;
+    cols_ = ok && ws.ws_col > 10 ? ws.ws_col : 80;
+  }
+  // Every 100 ms: the bar drawn again only when its text, its highlight or the size changed; a
+  // bell each second while an alarm is not acknowledged or (unless muted) a ramp runs.
   void refresh() {
-    int tick = 0;
+    std::string drawn;
+    bool drawn_alarm = false;
+    auto next_bell = Clock::now();
     std::unique_lock<std::mutex> lk(m_);
     while (!done_) {
       lk.unlock();
       st_.poll();
       const View v = st_.view();
-      const bool limiting = v.have_status && v.status.rate_limiting();
-      {
-        std::lock_guard<std::mutex> o(out_m_);
-        std::printf("\0337\033[1;1H\033[2K\033[7m %s \033[0m\0338", status_line(v).c_str());
-        if (limiting && tick % 5 == 0) std::printf("\a");  // the paper's auditory cue
-        std::fflush(stdout);
-      }
-      ++tick;
+      const auto now = Clock::now();
       lk.lock();
-      cv_.wait_for(lk, std::chrono::milliseconds(200), [this] { return done_; });
+      alarms_.update(v, now);
+      const Alarms a = alarms_;
+      lk.unlock();
+      const bool resized = g_resized.exchange(false);
+      if (resized) size();
+      const std::string bar =
+          service::fit_bar(status_items(v, a, now), static_cast<std::size_t>(cols_ - 2));
+      const bool ramp = v.have_status && v.status.rate_limiting() && !a.muted;
+      const bool bell = (a.active() || ramp) && now >= next_bell;
+      if (bell) next_bell = now + std::chrono::seconds(1);
+      if (bar != drawn || a.active() != drawn_alarm || resized || bell) {
+        std::lock_guard<std::mutex> o(out_m_);
+        std::string pad(static_cast<std::size_t>(cols_ - 2) -
+                            std::min<std::size_t>(bar.size(), static_cast<std::size_t>(cols_ - 2)),
+                        ' ');
+        if (resized) std::printf("\0337\033[2;%dr\0338", rows_);  // the region anew, cursor kept
+        std::printf("\0337\033[1;1H\033[2K%s %s%s \033[0m\0338%s",
+                    a.active() ? "\033[1;37;41m" : "\033[7m", bar.c_str(), pad.c_str(),
+                    bell ? "\a" : "");
+        std::fflush(stdout);
+        drawn = bar;
+        drawn_alarm = a.active();
+      }
+      lk.lock();
+      cv_.wait_for(lk, std::chrono::milliseconds(100), [this] { return done_; });
     }
   }
   Station& st_;
   int rows_ = 24;
+  std::atomic<int> cols_{80};
   std::mutex m_, out_m_;
   std::condition_variable cv_;
   bool done_ = false;
+  Alarms alarms_;
   std::thread thread_;
 };
 
-std::optional<std::string> ask(Screen& scr, const std::string& prompt) {
-  {
-    std::lock_guard<std::mutex> o(scr.out_mutex());
-    std::printf("%s", prompt.c_str());
-    std::fflush(stdout);
-  }
-  std::string line;
-  if (!std::getline(std::cin, line)) return std::nullopt;  // end of input: leave
-  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
-  return line;
+// Said below the bar, each line broken to the terminal's width: nothing wraps on its own.
+void say(Screen& scr, const std::string& text) {
+  const std::string t = service::wrap(text, static_cast<std::size_t>(scr.columns() - 1));
+  std::lock_guard<std::mutex> o(scr.out_mutex());
+  std::printf("%s", t.c_str());
+  std::fflush(stdout);
 }
 
-void say(Screen& scr, const std::string& text) {
-  std::lock_guard<std::mutex> o(scr.out_mutex());
-  std::printf("%s", text.c_str());
-  std::fflush(stdout);
+// One line from the terminal (its own line editing), read with read(2) so that Ctrl-C (SIGINT,
+// installed without SA_RESTART) interrupts it. What was typed is kept as typed: only the line's
+// end is taken off. kInterrupted drops what was typed ahead.
+enum class Got { kLine, kInterrupted, kEnd };
+Got ask(Screen& scr, const std::string& prompt, std::string* line) {
+  say(scr, prompt);
+  line->clear();
+  g_interrupted = false;
+  while (true) {
+    char c = 0;
+    const ssize_t n = ::read(STDIN_FILENO, &c, 1);
+    if (n == 1) {
+      if (c == '\n') break;
+      if (c != '\r' && line->size() < 4096) *line += c;
+      continue;
+    }
+    if (n < 0 && errno == EINTR) {
+      if (!g_interrupted) continue;  // another signal (a resize)
+      ::tcflush(STDIN_FILENO, TCIFLUSH);
+      say(scr, "\n");
+      return Got::kInterrupted;
+    }
+    return Got::kEnd;
+  }
+  return Got::kLine;
+}
+
+// Ctrl-C at a prompt: said, nothing sent.
+void cancelled(Screen& scr) {
+  say(scr, "cancelled: nothing sent\n");
+}
+
+void list_params(Screen& scr, const std::string& filter) {
+  std::ostringstream out;
+  const auto& schema = washout::ParamSchema::instance();
+  if (filter.empty()) {
+    out << "parameters by group (? GROUP or ? TEXT lists them, with unit and description):\n";
+    for (const auto& g : washout::ParamSchema::groups()) {
+      int n = 0;
+      for (const auto& s : schema.specs()) n += s.group == g;
+      out << "  " << g << "  (" << n << " parameters)\n";
+    }
+    say(scr, out.str());
+    return;
+  }
+  std::string f = filter;
+  for (char& c : f) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::size_t width = static_cast<std::size_t>(std::max(40, scr.columns() - 1));
+  int shown = 0;
+  for (const auto& s : schema.specs()) {
+    std::string n = s.name + " " + s.description;
+    for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (n.find(f) == std::string::npos) continue;
+    out << "  " << service::list_line(s, width - 2) << "\n";
+    ++shown;
+  }
+  if (shown == 0) out << "  nothing matches '" << filter.substr(0, 40) << "'\n";
+  say(scr, out.str());
+}
+
+// 1: display or change parameters until Enter alone.
+void parameters(Station& st, Screen& scr) {
+  std::string name, value;
+  while (true) {
+    const Got g = ask(scr, "parameter (? lists, Enter: back): ", &name);
+    if (g == Got::kInterrupted) return cancelled(scr);
+    if (g == Got::kEnd || name.empty()) return;
+    if (name[0] == '?') {
+      std::string f = name.substr(1);
+      while (!f.empty() && f.front() == ' ') f.erase(f.begin());
+      list_params(scr, f);
+      continue;
+    }
+    const service::NameMatch m = service::match_param(name);
+    if (!m.spec) {
+      std::string text = "unknown parameter " + files::quoted(name);
+      if (!m.suggestions.empty()) {
+        text += "; did you mean:";
+        for (const auto& n : m.suggestions) text += " " + n;
+      }
+      say(scr, text + "\n");
+      continue;
+    }
+    st.poll();
+    std::ostringstream out;
+    describe(st.view(), *m.spec, out);
+    say(scr, out.str());
+    const std::string unit = service::unit_label(m.spec->unit);
+    const Got gv =
+        ask(scr, "new value of " + m.spec->name + " in " + unit + " (Enter: back): ", &value);
+    if (gv == Got::kInterrupted) return cancelled(scr);
+    if (gv == Got::kEnd || value.empty()) continue;
+    std::ostringstream res;
+    do_set(st, m.spec->name, value, res);
+    say(scr, res.str());
+  }
+}
+
+// A yes asked for, typed in full: anything else, Enter or Ctrl-C, is a no.
+bool confirm(Screen& scr, const std::string& question) {
+  std::string line;
+  const Got g = ask(scr, question + " (type yes; anything else: no): ", &line);
+  return g == Got::kLine && line == "yes";
 }
 
 int interactive(Station& st) {
   Screen scr(st);
-  const char* menu =
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;  // no SA_RESTART: a read at a prompt returns
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sa.sa_handler = on_resize;
+  sigaction(SIGWINCH, &sa, nullptr);
+  st.on_waiting([&](const std::string& text) { say(scr, text); });
+  const char* wide =
       "\nmotioncue instructor station\n"
-      "  1  display/change a parameter\n"
-      "  2  load a complete set from file\n"
-      "  3  store the complete set to file\n"
-      "  4  engage motion      5  park motion      6  reset a fault\n"
+      "  1  display/change a parameter     h  change history   p  choose a pilot\n"
+      "  2  load a complete set from file  3  store the complete set to file\n"
+      "  4  engage motion (asks)   5  park motion   6  reset a fault or emergency stop\n"
       "  7  freeze the flight  8  resume the flight  9  fly another scenario\n"
-      "  q  quit the console (motion goes on)\n"
+      "  a  acknowledge the alarm   m  mute/unmute the rate-limiting bell\n"
+      "  q  quit the console (motion goes on)   Ctrl-C cancels what is pending\n"
       "  Enter alone stops the motion.\n";
+  const char* narrow =  // below 80 columns: the same in five lines
+      "\nmotioncue instructor station\n"
+      " 1 parameter  2 load  3 store  h history  p pilot\n"
+      " 4 engage  5 park  6 reset  7 freeze  8 resume\n"
+      " 9 scenario  a ack alarm  m mute bell  q quit\n"
+      " Enter alone stops the motion; Ctrl-C cancels.\n";
+  std::string choice, line;
   while (true) {
-    say(scr, menu);
-    const auto choice = ask(scr, "> ");
-    if (!choice || *choice == "q") return 0;
+    say(scr, scr.columns() >= 80 ? wide : narrow);
+    const Got g = ask(scr, "> ", &choice);
+    if (g == Got::kEnd || (g == Got::kLine && choice == "q")) return 0;
+    if (g == Got::kInterrupted) {
+      say(scr, "(nothing pending: q quits; Enter alone stops the motion)\n");
+      continue;
+    }
     std::ostringstream out;
-    if (choice->empty()) {  // the emergency shutdown
+    if (choice.empty()) {  // the emergency shutdown: an empty line, nothing else
       do_motion(st, msg::MotionCommandKind::EMERGENCY_STOP,
                 "MOTION STOPPED (emergency stop sent to the platform)", out);
-    } else if (*choice == "1") {
-      while (true) {
-        const auto name = ask(scr, "parameter (? lists, Enter: back): ");
-        if (!name || name->empty()) break;
-        if (*name == "?") {
-          for (const auto& s : washout::ParamSchema::instance().specs())
-            out << "  " << s.name << "\n";
-          say(scr, out.str());
-          out.str("");
-          continue;
-        }
-        const auto* spec = spec_of(*name);
-        if (spec == nullptr) {
-          say(scr, "unknown parameter '" + *name + "'\n");
-          continue;
-        }
-        st.poll();
-        describe(st.view(), *spec, out);
-        say(scr, out.str());
-        out.str("");
-        const auto value = ask(scr, "new value in " + spec->unit + " (Enter: back): ");
-        if (!value || value->empty()) break;
-        do_set(st, *name, *value, out);
-        say(scr, out.str());
-        out.str("");
-      }
+    } else if (choice == "1") {
+      parameters(st, scr);
       continue;
-    } else if (*choice == "2" || *choice == "3") {
-      const auto path = ask(
-          scr, std::string("file to ") + (*choice == "2" ? "load" : "store") + " (Enter: back): ");
-      if (!path || path->empty()) continue;
-      if (*choice == "2")
-        do_load(st, *path, out);
-      else
-        do_store(st, *path, out);
-    } else if (*choice == "4") {
+    } else if (choice == "2" || choice == "3") {
+      const Got gp = ask(
+          scr,
+          std::string("file to ") + (choice == "2" ? "load" : "store") + " (Enter: back): ", &line);
+      if (gp == Got::kInterrupted) {
+        cancelled(scr);
+        continue;
+      }
+      if (gp != Got::kLine || line.empty()) continue;
+      if (choice == "2") {
+        do_load(st, line, out);
+      } else {
+        const bool force = file_exists(line) && confirm(scr, line + " exists: replace it?");
+        if (file_exists(line) && !force) {
+          say(scr, "not stored\n");
+          continue;
+        }
+        do_store(st, line, force, out);
+      }
+    } else if (choice == "4") {
+      if (!confirm(scr, "engage the motion base?")) {
+        say(scr, "not engaged: nothing sent\n");
+        continue;
+      }
       do_motion(st, msg::MotionCommandKind::ENGAGE, "engaging", out);
-    } else if (*choice == "5") {
+    } else if (choice == "5") {
       do_motion(st, msg::MotionCommandKind::PARK, "parking", out);
-    } else if (*choice == "6") {
-      do_motion(st, msg::MotionCommandKind::RESET_FAULT, "fault reset", out);
-    } else if (*choice == "7") {
+    } else if (choice == "6") {
+      do_motion(st, msg::MotionCommandKind::RESET_FAULT, "reset", out);
+    } else if (choice == "7") {
       do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", out);
-    } else if (*choice == "8") {
+    } else if (choice == "8") {
       do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", out);
-    } else if (*choice == "9") {
-      const auto name = ask(scr, "scenario name or file on the flight computer (Enter: back): ");
-      if (!name || name->empty()) continue;
+    } else if (choice == "9") {
+      const Got gs =
+          ask(scr, "scenario name or file on the flight computer (Enter: back): ", &line);
+      if (gs == Got::kInterrupted) {
+        cancelled(scr);
+        continue;
+      }
+      if (gs != Got::kLine || line.empty()) continue;
       do_flight(st, msg::FlightCommandKind::SCENARIO,
-                "scenario " + *name + " loaded: the cues fade to rest, then it starts", out, *name);
+                "scenario " + line + " loaded: the cues fade to rest, then it starts", out, line);
+    } else if (choice == "p") {
+      const Got gp = ask(scr, "pilot profile on the supervisor's computer (Enter: back): ", &line);
+      if (gp == Got::kInterrupted) {
+        cancelled(scr);
+        continue;
+      }
+      if (gp != Got::kLine || line.empty()) continue;
+      do_pilot(st, line, out);
+    } else if (choice == "h") {
+      do_history(st, out);
+    } else if (choice == "a") {
+      scr.acknowledge();
+      out << "alarm acknowledged\n";
+    } else if (choice == "m") {
+      out << (scr.toggle_mute() ? "rate-limiting bell muted\n" : "rate-limiting bell on\n");
     } else {
-      out << "no such choice '" << *choice << "'\n";
+      out << "no such choice " << files::quoted(choice) << " (Enter alone stops the motion)\n";
     }
     say(scr, out.str());
   }
@@ -549,7 +965,7 @@ int interactive(Station& st) {
 int run(cli::Args& args) {
   Station st(args);
   if (args.rest().empty()) return interactive(st);
-  return subcommand(st, args.rest());
+  return subcommand(st, args);
 }
 
 }  // namespace
@@ -558,20 +974,26 @@ int main(int argc, char** argv) {
   return service::service_main(
       argc, argv, kName, "The instructor station: parameters, sets, motion, emergency stop.",
       [](cli::Args& a) {
+        a.flag("--force", "store: replace an existing file");
         a.positionals(
             "[SUBCOMMAND ARGS...]",
             "subcommands (none: the interactive menu):\n"
             "  status               motion mode, active set, pilot, phase, rate limiting\n"
             "  list                 every parameter: present value, target, bounds, rate limit\n"
-            "  get NAME             one parameter\n"
-            "  set NAME VALUE       change one parameter (in its file unit)\n"
+            "  get NAME             one parameter (any letter case)\n"
+            "  set NAME VALUE       change one parameter (in its file unit; checked first)\n"
             "  load FILE.yaml       make a complete set the target\n"
-            "  store FILE.yaml      write the complete target set to a file\n"
+            "  store FILE.yaml      write the complete target set to a file, with who, when\n"
+            "                       and its base set (--force replaces an existing file)\n"
+            "  history              the supervisor's latest changes: when, what, who\n"
+            "  pilot NAME           another pilot's profile (set and schedule) from the\n"
+            "                       supervisor computer's configs/pilots/\n"
             "  engage | park | estop | reset    motion commands, straight to the platform\n"
+            "                       (reset clears a fault or a latched emergency stop)\n"
             "  freeze | resume      freeze the flight (the cues fade to rest) or resume it\n"
             "  scenario NAME|FILE   fly another scenario (a name in the flight computer's\n"
             "                       configs/scenarios/, or a file there), after a fade to rest\n"
-            "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 no answer");
+            "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 no answer, 4 cancelled");
       },
       run);
 }

@@ -137,6 +137,8 @@ int run(cli::Args& args) {
   std::size_t k = 0;
   bool first = true;
   std::uint32_t was_unseen = 0;
+  std::int64_t next_phase_ns = 0;  // the phase is written on change and twice a second: a
+                                   // heartbeat, so that a console sees when the flight stops
   while (!bus::stop_requested()) {
     if (k == samples.size()) {
       if (!repeat) break;
@@ -191,12 +193,15 @@ int run(cli::Args& args) {
     longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - now);
     const std::uint32_t unseen = seen.missing();
     if (first || acked || unseen != was_unseen || s.on_ground != phase.on_ground() ||
-        s.touchdown != phase.touchdown() || s.turbulence != phase.turbulence_level()) {
+        s.touchdown != phase.touchdown() || s.turbulence != phase.turbulence_level() ||
+        now >= next_phase_ns) {
+      next_phase_ns = now + 500'000'000;
       phase.header() = m.header();
       phase.on_ground(s.on_ground);
       phase.touchdown(s.touchdown);
       phase.turbulence_level(s.turbulence);
       phase.frozen(freeze.frozen());
+      phase.scenario_left_s(static_cast<double>(samples.size() - 1 - k) / rate);
       if (unseen != was_unseen) phase.unseen(seen.peers(unseen));
       was_unseen = unseen;
       const std::int64_t before = bus::monotonic_ns();

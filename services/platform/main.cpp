@@ -252,7 +252,7 @@ int run(cli::Args& args) {
     const platform::Mode mode_now = base.status().mode;
     if (pressed &&
         (mode_now == platform::Mode::kEngaging || mode_now == platform::Mode::kEngaged)) {
-      base.emergency_stop();
+      base.emergency_stop(/*latch=*/false);  // its release is its reset
       stopped_locally = true;
     }
 

@@ -89,16 +89,17 @@ int run(cli::Args& args) {
   auto progress = [&] {
     const auto& s = rec.stats();
     std::printf(
-        "  t %6.2f s  alt %6.1f m  %-8s  pos %+6.3f %+6.3f %+6.3f m  att %+6.2f %+6.2f %+6.2f deg  "
-        "limited %llu\n",
-        s.t, s.altitude, platform::mode_name(static_cast<platform::Mode>(s.mode)), s.pose[0],
-        s.pose[1], s.pose[2], s.pose[3] / kDegToRad, s.pose[4] / kDegToRad, s.pose[5] / kDegToRad,
-        s.limited_commands);
+        "  t %6.2f s  alt %6.1f m  %-8s  base %+6.3f %+6.3f %+6.3f m  %+6.2f %+6.2f %+6.2f deg  "
+        "limited %llu%s\n",
+        s.t, s.altitude, platform::mode_name(static_cast<platform::Mode>(s.mode)), s.achieved[0],
+        s.achieved[1], s.achieved[2], s.achieved[3] / kDegToRad, s.achieved[4] / kDegToRad,
+        s.achieved[5] / kDegToRad, s.limited_commands, s.frozen ? "  FROZEN" : "");
     std::fflush(stdout);
   };
   // Park while the last 1.5 s of the scenario still plays: when the stream then ends the base
-  // is already settling, and settles to park rather than to a fault.
-  double end_t = -1;
+  // is already settling, and settles to park rather than to a fault. The scenario's own clock
+  // (FlightPhase.scenario_left_s) says when: it stands still while the flight is frozen, and
+  // starts again with another scenario the instructor chose.
   bool parked = false;
   msg::MotionCommand park;
   park.id(1);
@@ -107,15 +108,8 @@ int run(cli::Args& args) {
   while (flight.running() && !bus::stop_requested()) {
     rec.wait(std::chrono::milliseconds(50));
     rec.poll();
-    if (end_t < 0) {
-      unsigned long n = 0;
-      double hz = 0;
-      const std::string line = last_line_with(flight.output(), " samples at ");
-      if (!line.empty() && std::sscanf(line.substr(line.rfind(", ") + 2).c_str(),
-                                       "%lu samples at %lf Hz", &n, &hz) == 2)
-        end_t = static_cast<double>(n - 1) / hz;
-    }
-    if (!parked && end_t > 0 && rec.stats().t >= end_t - 1.5) {
+    const service::RecorderStats& now = rec.stats();
+    if (!parked && now.scenario_left >= 0 && now.scenario_left <= 1.5 && !now.frozen) {
       motion_cmd.write(park);
       parked = true;
     }

@@ -8,11 +8,13 @@
 //  2. flight phase flags: the schedule may switch the target set;
 //  3. the status, on every change and every second.
 // The washout ramps every change through eq. (5): nothing here steps the motion.
+#include <chrono>
 #include <cstdio>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "motioncue/config/supervisor_yaml.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/supervisor/supervisor.hpp"
@@ -23,6 +25,12 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-supervisor";
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
 
 // A whole set from a request (file units, as in a set file) into SI.
 bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std::string* why) {
@@ -52,6 +60,26 @@ int run(cli::Args& args) {
   std::optional<supervisor::Schedule> schedule;
   if (!schedule_path.empty()) schedule = config::load_schedule(schedule_path, dt);
   supervisor::Supervisor sup({initial.configuration, initial.params}, dt, schedule);
+  sup.set_pilot_name(pilot);
+  // Another pilot, asked for by the instructor: the profile from this computer's configs/pilots/
+  // (the name must be a plain name: no path), loaded and checked whole before anything changes.
+  const auto select_pilot = [&](const std::string& name,
+                                const supervisor::Origin& from) -> supervisor::Result {
+    std::string why;
+    if (!service::plain_name("pilot", name, &why) || name.find('/') != std::string::npos ||
+        name[0] == '.')
+      return {false, why.empty() ? "pilot " + files::quoted(name) + " is not a profile name" : why};
+    try {
+      const config::PilotProfile prof =
+          config::load_pilot(service::config_dir() + "/pilots/" + name + ".yaml");
+      const config::ParamSetFile set = config::load_param_set(prof.params, dt);
+      std::optional<supervisor::Schedule> sched;
+      if (!prof.schedule.empty()) sched = config::load_schedule(prof.schedule, dt);
+      return sup.select_pilot(prof.pilot, {set.configuration, set.params}, std::move(sched), from);
+    } catch (const std::exception& e) {
+      return {false, e.what()};
+    }
+  };
 
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ParamRequest, msg::ParamRequestPubSubType> requests(
@@ -87,19 +115,25 @@ int run(cli::Args& args) {
   while (!bus::stop_requested()) {
     bool changed = false;
     while (requests.take(req)) {  // 1
+      const auto origin = [&] {
+        return supervisor::Origin{part.sender_of(requests.info()), req.source(), wall_ns()};
+      };
       supervisor::Result r;
       std::string bad;
       if (!service::plain_name("source", req.source(), &bad)) {
         r = {false, bad};  // nothing it says is echoed whole
         req.source("?");
       } else if (req.kind() == msg::ParamRequestKind::SET_ONE) {
-        r = sup.set_one(req.name(), req.value());
+        r = sup.set_one(req.name(), req.value(), origin());
+      } else if (req.kind() == msg::ParamRequestKind::SELECT_PILOT) {
+        r = select_pilot(req.name(), origin());
       } else if (req.kind() != msg::ParamRequestKind::SET_ALL) {
         r = {false, "unknown request kind " + std::to_string(static_cast<unsigned>(req.kind()))};
       } else {
         supervisor::NamedSet set;
         std::string why;
-        r = set_from_request(req, set, &why) ? sup.set_all(set) : supervisor::Result{false, why};
+        r = set_from_request(req, set, &why) ? sup.set_all(set, origin())
+                                             : supervisor::Result{false, why};
       }
       st.last_request_id(req.id());
       st.last_request_accepted(r.accepted);
@@ -113,7 +147,7 @@ int run(cli::Args& args) {
       changed = true;
     }
     while (phases.take(phase)) {  // 2
-      if (sup.on_phase({phase.on_ground(), phase.touchdown(), phase.turbulence_level()}))
+      if (sup.on_phase({phase.on_ground(), phase.touchdown(), phase.turbulence_level()}, wall_ns()))
         publish_targets();
       changed = true;
     }
@@ -123,6 +157,21 @@ int run(cli::Args& args) {
       st.header().stamp_ns(now);
       st.active_set(sup.target().name);
       st.schedule_phase(sup.phase());
+      st.pilot(sup.pilot());
+      st.modified(sup.modified());
+      if (st.history().size() != sup.history().size() ||
+          (!sup.history().empty() &&
+           st.history().back().wall_time_ns() != sup.history().back().origin.wall_ns)) {
+        st.history().clear();
+        for (const supervisor::Change& c : sup.history()) {
+          msg::ChangeRecord rec;
+          rec.wall_time_ns(c.origin.wall_ns);
+          rec.who(c.origin.who);
+          rec.source(c.origin.source);
+          rec.what(c.what);
+          st.history().push_back(rec);
+        }
+      }
       status_out.write(st);
       next_status = now + 1'000'000'000;
     }

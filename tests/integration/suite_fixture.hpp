@@ -63,12 +63,20 @@ class Suite {
       argv.push_back("--realtime");
     const std::string log = dir_ + "/" + service + tag + "_" + std::to_string(++started_) + ".log";
     procs_.push_back(std::make_unique<Child>(argv, log));
+    names_.push_back(service);
     return *procs_.back();
+  }
+  // The latest process started of `service` (which must have been started).
+  Child& child(const std::string& service) {
+    for (std::size_t i = names_.size(); i-- > 0;)
+      if (names_[i] == service) return *procs_[i];
+    throw std::logic_error("no " + service + " started");
   }
   // Any other program (a CPU hog, say), stopped with the rest.
   Child& start_program(std::vector<std::string> argv, const std::string& name) {
     const std::string log = dir_ + "/" + name + "_" + std::to_string(++started_) + ".log";
     procs_.push_back(std::make_unique<Child>(std::move(argv), log));
+    names_.push_back(name);
     return *procs_.back();
   }
   // Starts and waits for the service's ready line.
@@ -131,6 +139,7 @@ class Suite {
   bool reliable_ = false;
   std::string security_;
   std::vector<std::unique_ptr<Child>> procs_;
+  std::vector<std::string> names_;  // the service (or program name) of each
 };
 
 }  // namespace motioncue::test

@@ -162,14 +162,14 @@ TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing)
   const CommandResult park = run_command(console(s, pki, "park"));
   EXPECT_EQ(park.exit_code, 0) << park.output;
   EXPECT_TRUE(
-      platform.wait_for("from instructor (says motioncue-console): done", std::chrono::seconds(5)))
+      platform.wait_for("from instructor (says motioncue-console ", std::chrono::seconds(5)))
       << platform.output();
   EXPECT_EQ(count(platform.output(), "): done"),
-            count(platform.output(), "from instructor (says motioncue-console): done"))
+            count(platform.output(), "from instructor (says motioncue-console "))
       << "every motion command obeyed came from the instructor:\n"
       << platform.output();
-  EXPECT_TRUE(supervisor.wait_for("from instructor (says motioncue-console) applied",
-                                  std::chrono::seconds(5)))
+  EXPECT_TRUE(
+      supervisor.wait_for("from instructor (says motioncue-console ", std::chrono::seconds(5)))
       << supervisor.output();
 
   const Table pose = read_table(s.dir() + "/rec/platform_pose.csv");
@@ -223,7 +223,7 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
   const CommandResult stop = run_command(console(s, pki, "estop"));
   EXPECT_EQ(stop.exit_code, 0) << stop.output;
   EXPECT_TRUE(
-      platform.wait_for("from instructor (says motioncue-console): done", std::chrono::seconds(5)))
+      platform.wait_for("from instructor (says motioncue-console ", std::chrono::seconds(5)))
       << platform.output();
 }
 

@@ -4,8 +4,10 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <fstream>
 #include <functional>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -60,12 +62,13 @@ class Tmux {
   void keys(const std::string& k) { run_command(tmux("send-keys -t s " + k)); }
   void type(const std::string& text) { keys("-l '" + text + "'"), keys("Enter"); }
   bool wait_for(const std::string& text, std::chrono::seconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      if (screen().find(text) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return false;
+    return until([&] { return screen().find(text) != std::string::npos; }, timeout);
+  }
+  bool wait_in_history(const std::string& text, std::chrono::seconds timeout) {
+    return until([&] { return history().find(text) != std::string::npos; }, timeout);
+  }
+  bool wait_gone(const std::string& text, std::chrono::seconds timeout) {
+    return until([&] { return screen().find(text) == std::string::npos; }, timeout);
   }
   // tmux's record that the program rang the terminal bell.
   bool bell() {
@@ -76,8 +79,23 @@ class Tmux {
     const std::string s = screen();
     return s.substr(0, s.find('\n'));
   }
+  // The whole scrollback and screen, oldest first.
+  std::string history() { return run_command(tmux("capture-pane -p -S - -t s")).output; }
+  // What the program writes, raw, appended to `file` from now on.
+  void pipe_to(const std::string& file) {
+    run_command(tmux("pipe-pane -o -t s 'cat >> " + file + "'"));
+  }
 
  private:
+  // Polls `done` every 50 ms until it holds or `timeout` passes.
+  static bool until(const std::function<bool()>& done, std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    do {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    } while (std::chrono::steady_clock::now() < end);
+    return false;
+  }
   static int& counter() {
     static int c = 0;
     return c;
@@ -112,7 +130,7 @@ TEST(Console, DrivenInATerminalChangesStoresLoadsAndStopsTheMotion) {
   ASSERT_TRUE(t.wait_for("parameter (? lists, Enter: back):", std::chrono::seconds(5)))
       << t.screen();
   t.type("sway_roll.W3");
-  ASSERT_TRUE(t.wait_for("present 50", std::chrono::seconds(5))) << t.screen();
+  ASSERT_TRUE(t.wait_for("present  50", std::chrono::seconds(5))) << t.screen();
   t.type("450");
   ASSERT_TRUE(t.wait_for("applied: sway_roll.W3 = 450", std::chrono::seconds(10))) << t.screen();
   // 50 -> 450 at 50/s: eight seconds of rate limiting, on the status bar.
@@ -188,10 +206,12 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
       << r.output;
   r = run_command(console(28, "set sway_roll.P10 5"));
   EXPECT_EQ(rc(r), 1);
-  EXPECT_NE(r.output.find("is outside [0, 2]"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("5 is outside sway_roll.P10's bounds, 0 to 2 dimensionless: not sent"),
+            std::string::npos)
+      << r.output;
   r = run_command(console(28, "set heave_yaw.W3 nan"));
   EXPECT_EQ(rc(r), 1);
-  EXPECT_NE(r.output.find("not a finite number"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("'nan' is not a number"), std::string::npos) << r.output;
   // One at a time these are fine, but with G3 > 0 the adaptive P3 may reach 20 x 100 = 2000 /s:
   // the translational filter would be unstable at 500 Hz. The set is refused as a whole.
   EXPECT_EQ(rc(run_command(console(28, "set surge_pitch.P30 20"))), 0);
@@ -199,12 +219,186 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
   r = run_command(console(28, "set surge_pitch.G3 1"));
   EXPECT_EQ(rc(r), 1);
   EXPECT_NE(r.output.find("unstable"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("with surge_pitch.G3 = 1, surge_pitch.P20"), std::string::npos)
+      << "the refusal names the change that caused it: " << r.output;
   // Nothing of the refused requests took effect: target and effective G3 are still 0, P10 1.
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   r = run_command(console(28, "get surge_pitch.G3"));
-  EXPECT_NE(r.output.find("present 0            target 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("present  0    target  0"), std::string::npos) << r.output;
   r = run_command(console(28, "get sway_roll.P10"));
-  EXPECT_NE(r.output.find("present 1            target 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("present  1    target  1"), std::string::npos) << r.output;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Lines of `text` (a capture), without trailing spaces.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    while (!l.empty() && l.back() == ' ') l.pop_back();
+    out.push_back(l);
+  }
+  return out;
+}
+
+// The instructor station at 80x24, 50x16 and 200x50: the bar fits on line 1 and is not redrawn
+// while nothing changes; what is printed below it, in the scrollback too, is whole (no piece of
+// the bar anywhere else); a misspelt name gets suggestions and a value outside the bounds is
+// not sent; Ctrl-C at the engage confirmation sends nothing.
+TEST(Console, TheStatusBarFitsEveryTerminalAndNothingElseIsOverwritten) {
+  Suite s(57, "bar_sizes");
+  start_running_suite(s, {"--params", washout_config("AW4G")}, /*periodic=*/true);
+  Child& platform = s.child("platform");
+  for (const auto& [cols, rows] : {std::pair<int, int>{80, 24}, {50, 16}, {200, 50}}) {
+    SCOPED_TRACE(std::to_string(cols) + "x" + std::to_string(rows));
+    Tmux t(console(57, ""), cols, rows);
+    ASSERT_TRUE(t.wait_for("MOTION ENGAGED", std::chrono::seconds(30))) << t.screen();
+    ASSERT_TRUE(t.wait_for("Enter alone stops the motion", std::chrono::seconds(5))) << t.screen();
+    const std::string raw = s.dir() + "/raw_" + std::to_string(cols) + ".txt";
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the first draws are done
+    t.pipe_to(raw);
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    const std::string idle = read_text(raw);
+    EXPECT_EQ(idle.find("\033[1;1H"), std::string::npos)
+        << "the bar was redrawn while nothing changed: " << idle.size() << " bytes";
+    const std::string bar = t.first_line();
+    EXPECT_LE(bar.size(), static_cast<std::size_t>(cols)) << bar;
+    EXPECT_EQ(bar.rfind(" MOTION ENGAGED", 0), 0u) << bar;
+
+    t.type("1");
+    ASSERT_TRUE(t.wait_in_history("parameter (? lists", std::chrono::seconds(5)));
+    t.type("sway_rol.W3");  // misspelt
+    ASSERT_TRUE(t.wait_in_history("did you mean", std::chrono::seconds(5))) << t.screen();
+    t.type("SWAY_ROLL.w3");
+    ASSERT_TRUE(t.wait_in_history("new value of sway_roll.W3", std::chrono::seconds(5)))
+        << t.screen();
+    t.type("4");  // a menu digit: a valid W3, so it is a value (4 is inside [0, 1e5])
+    ASSERT_TRUE(t.wait_in_history("applied: sway_roll.W3 = 4", std::chrono::seconds(10)))
+        << t.screen();
+    t.type("sway_roll.P10");
+    ASSERT_TRUE(
+        t.wait_in_history("new value of sway_roll.P10 in dimensionless", std::chrono::seconds(5)));
+    t.type("5");  // outside [0, 2]: not sent
+    ASSERT_TRUE(t.wait_in_history("not sent", std::chrono::seconds(5))) << t.screen();
+    t.type("sway_roll.W3");
+    ASSERT_TRUE(t.wait_in_history("new value of sway_roll.W3", std::chrono::seconds(5)));
+    t.type("50");
+    ASSERT_TRUE(t.wait_in_history("applied: sway_roll.W3 = 50", std::chrono::seconds(10)))
+        << t.screen();
+    t.keys("Enter");
+    // Ctrl-C at the engage confirmation: nothing is sent.
+    const std::size_t before = platform.output().size();
+    t.type("4");
+    ASSERT_TRUE(t.wait_in_history("engage the motion base?", std::chrono::seconds(5)));
+    t.keys("C-c");
+    ASSERT_TRUE(t.wait_in_history("not engaged: nothing sent", std::chrono::seconds(5)))
+        << t.screen();
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    EXPECT_EQ(platform.output().substr(before).find("motion command"), std::string::npos)
+        << platform.output().substr(before);
+    // Everything printed is whole, in the scrollback as on the screen; the bar only on line 1.
+    const std::vector<std::string> all = lines_of(t.history());
+    const std::vector<std::string> screen = lines_of(t.screen());
+    ASSERT_FALSE(screen.empty());
+    EXPECT_EQ(screen[0], lines_of(t.first_line()).front());
+    std::size_t bars = 0;
+    for (const std::string& l : all) {
+      EXPECT_LE(l.size(), static_cast<std::size_t>(cols)) << l;
+      bars += l.find("MOTION ENGAGED") != std::string::npos;
+      if (l.find(" MOTION ENGAGED") != 0) {  // no fragment of the bar anywhere else
+        EXPECT_EQ(l.find("parameters in effect"), std::string::npos) << l;
+      }
+    }
+    EXPECT_EQ(bars, 1u) << t.history();
+    const std::string h = t.history();
+    for (const char* whole : {"motioncue instructor station", "did you mean",
+                              "applied: sway_roll.W3 = 4", "not engaged: nothing sent"})
+      EXPECT_NE(h.find(whole), std::string::npos) << whole << "\n" << h;
+    t.type("q");
+  }
+}
+
+// Staleness and alarms: the supervisor killed, the bar shows its age within 2 s of its last
+// heartbeat (it beats once a second); the platform killed, an alarm is raised (highlighted, a
+// bell) until acknowledged.
+TEST(Console, StaleSourcesShowTheirAgeAndALostPlatformRaisesAnAlarm) {
+  Suite s(58, "stale");
+  start_running_suite(s, {"--params", washout_config("AW4G")}, /*periodic=*/true);
+  Tmux t(console(58, ""), 80, 24);
+  ASSERT_TRUE(t.wait_for("MOTION ENGAGED", std::chrono::seconds(30))) << t.screen();
+  ASSERT_TRUE(t.wait_for("set AW4G", std::chrono::seconds(10))) << t.screen();
+  s.child("supervisor").kill9();
+  const auto killed = std::chrono::steady_clock::now();
+  ASSERT_TRUE(t.wait_for("SUPERVISOR SILENT", std::chrono::seconds(10))) << t.screen();
+  const double after =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  std::printf("supervisor silent shown %.2f s after the kill (heartbeat 1 s, threshold 2 s)\n",
+              after);
+  EXPECT_LT(after, 3.5) << "the age came late";
+  EXPECT_FALSE(t.bell());
+  s.child("platform").kill9();
+  ASSERT_TRUE(t.wait_for("PLATFORM SILENT", std::chrono::seconds(10))) << t.screen();
+  ASSERT_TRUE(t.wait_for("ALARM", std::chrono::seconds(5))) << t.screen();
+  const auto bell_by = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (!t.bell() && std::chrono::steady_clock::now() < bell_by)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(t.bell()) << "no bell for the alarm";
+  t.type("a");
+  ASSERT_TRUE(t.wait_for("alarm acknowledged", std::chrono::seconds(5))) << t.screen();
+  EXPECT_TRUE(t.wait_gone("ALARM", std::chrono::seconds(3))) << t.first_line();
+  EXPECT_NE(t.first_line().find("PLATFORM SILENT"), std::string::npos) << t.first_line();
+}
+
+// Who changed what: two consoles change a parameter, one loads a set; the supervisor's history
+// names each change, its sender and time; a stored set records who stored it, when, its base
+// set and the changes since, and is not replaced without --force. An emergency stop is shown as
+// such until reset.
+TEST(Console, TheHistoryNamesWhoChangedWhatAndStoredSetsSayWhereTheyCameFrom) {
+  Suite s(59, "history");
+  start_running_suite(s, {"--params", washout_config("AW4G")}, /*periodic=*/true);
+  ASSERT_TRUE(status_shows(59, "MOTION ENGAGED"));
+  EXPECT_EQ(run_command(console(59, "set sway_roll.W3 450")).exit_code, 0);
+  EXPECT_EQ(run_command(console(59, "set HEAVE_YAW.w3 60")).exit_code, 0);
+  ASSERT_TRUE(status_shows(59, "set AW4G* (modified)", std::chrono::seconds(10)));
+  const std::string f = s.dir() + "/stored.yaml";
+  const CommandResult st = run_command(console(59, "store " + f));
+  ASSERT_EQ(st.exit_code, 0) << st.output;
+  const std::string text = read_text(f);
+  EXPECT_NE(text.find("# stored by "), std::string::npos) << text;
+  EXPECT_NE(text.find("# base set AW4G, modified since"), std::string::npos) << text;
+  EXPECT_NE(text.find("sway_roll.W3 50 -> 450"), std::string::npos) << text;
+  EXPECT_NE(text.find("heave_yaw.W3 "), std::string::npos) << text;
+  const CommandResult again = run_command(console(59, "store " + f));
+  EXPECT_EQ(again.exit_code, 1) << again.output;
+  EXPECT_NE(again.output.find("exists"), std::string::npos) << again.output;
+  EXPECT_EQ(run_command(console(59, "--force store " + f)).exit_code, 0);
+  EXPECT_EQ(run_command(console(59, "load " + washout_config("AW2G"))).exit_code, 0);
+  ASSERT_TRUE(status_shows(59, "set AW2G |", std::chrono::seconds(10)));
+  const CommandResult h = run_command(console(59, "history"));
+  ASSERT_EQ(h.exit_code, 0) << h.output;
+  const std::size_t a =
+      h.output.find("sway_roll.W3 50 -> 450 (-)  by unauthenticated (says motioncue-console ");
+  const std::size_t b = h.output.find("heave_yaw.W3 ");
+  const std::size_t c = h.output.find("set AW2G (whole)  by unauthenticated");
+  EXPECT_NE(a, std::string::npos) << h.output;
+  EXPECT_NE(b, std::string::npos) << h.output;
+  EXPECT_NE(c, std::string::npos) << h.output;
+  EXPECT_TRUE(a < b && b < c) << h.output;
+
+  ASSERT_EQ(run_command(console(59, "estop")).exit_code, 0);
+  ASSERT_TRUE(status_shows(59, "PARKED EMERGENCY STOP", std::chrono::seconds(30)));
+  const CommandResult refused = run_command(console(59, "engage"));
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_NE(refused.output.find("emergency stop latched: reset first"), std::string::npos)
+      << refused.output;
+  ASSERT_EQ(run_command(console(59, "reset")).exit_code, 0);
+  ASSERT_TRUE(status_shows(59, "MOTION PARKED |", std::chrono::seconds(10)));
 }
 
 // Names from a foreign writer never spread: a 1 MB parameter name, a 100 kB set name or source
@@ -321,7 +515,7 @@ TEST(Console, MotionCommandsArriveAndAreAnsweredDespiteAnotherReaderAndAFlood) {
   std::atomic<bool> stop{false};
   std::thread flooder([&] {
     msg::MotionCommand c;
-    c.kind(msg::MotionCommandKind::RESET_FAULT);  // refused (no fault): changes nothing
+    c.kind(static_cast<msg::MotionCommandKind>(99));  // refused (unknown): changes nothing
     c.source("flood");
     for (unsigned long long id = 1; !stop; ++id) {
       c.id(id);
@@ -338,8 +532,12 @@ TEST(Console, MotionCommandsArriveAndAreAnsweredDespiteAnotherReaderAndAFlood) {
     lost += x.exit_code != 0;
     EXPECT_EQ(x.exit_code, 0) << x.output;
     EXPECT_NE(x.output.find("MOTION STOPPED"), std::string::npos) << x.output;
-    // Parked again before the next engage (refused while it settles).
-    status_shows(52, "MOTION PARKED", std::chrono::seconds(20));
+    // Parked again, and the latched stop reset, before the next engage.
+    status_shows(52, "EMERGENCY STOP", std::chrono::seconds(20));
+    status_shows(52, "PARKED", std::chrono::seconds(20));
+    const CommandResult reset = run_command(console(52, "reset"));
+    lost += reset.exit_code != 0;
+    EXPECT_EQ(reset.exit_code, 0) << reset.output;
   }
   stop = true;
   flooder.join();
@@ -529,12 +727,57 @@ TEST(Supervisor, APilotProfileChosenAtTheSessionStartIsInEffect) {
   Suite s(30, "pilot");
   s.start_ready("supervisor", {"--pilot", "classical"});
   const auto st = run_command(console(30, "status"));
-  EXPECT_NE(st.output.find("set CW | pilot classical"), std::string::npos) << st.output;
+  EXPECT_NE(st.output.find("| set CW |"), std::string::npos) << st.output;
+  EXPECT_NE(st.output.find("| pilot classical | phase (no schedule)"), std::string::npos)
+      << st.output;
   Child& bad = s.start("supervisor", {"--pilot", "nobody"});
   ASSERT_TRUE(bad.wait_exit(std::chrono::seconds(20)));
   EXPECT_EQ(bad.exit_code(), 1);
   EXPECT_NE(bad.output().find("pilots/nobody.yaml: cannot open file"), std::string::npos)
       << bad.output();
+  // Another pilot chosen from the console: the profile's set and schedule take effect; a name
+  // that is no profile, or a path, is refused and changes nothing.
+  const CommandResult other = run_command(console(30, "pilot default"));
+  ASSERT_EQ(other.exit_code, 0) << other.output;
+  ASSERT_TRUE(status_shows(30, "| pilot default | phase ", std::chrono::seconds(10)));
+  const auto now = run_command(console(30, "status"));
+  EXPECT_EQ(now.output.find("phase (no schedule)"), std::string::npos) << now.output;
+  EXPECT_EQ(now.output.find("set CW"), std::string::npos) << now.output;
+  const CommandResult none = run_command(console(30, "pilot nobody"));
+  EXPECT_EQ(none.exit_code, 1) << none.output;
+  EXPECT_NE(none.output.find("pilots/nobody.yaml: cannot open file"), std::string::npos)
+      << none.output;
+  const CommandResult path = run_command(console(30, "pilot ../washout/CW"));
+  EXPECT_EQ(path.exit_code, 1) << path.output;
+  EXPECT_NE(path.output.find("is not a profile name"), std::string::npos) << path.output;
+  const CommandResult h = run_command(console(30, "history"));
+  EXPECT_NE(h.output.find("pilot default: set "), std::string::npos) << h.output;
+}
+
+// The main job (motioncue-suite) with an instructor: a freeze longer than the whole scenario
+// does not end the session (its end-of-scenario clock stands still while frozen), and another
+// scenario chosen from the console is flown to its own end before the session ends, parked.
+TEST(Console, TheMainJobWaitsOutAFreezeAndFliesAnotherScenarioToItsEnd) {
+  Suite s(60, "main_job");
+  const std::string first = s.short_scenario(8.0), second = s.periodic_scenario(6.0);
+  Child& job = s.start("suite", {"--scenario", first, "--out", s.dir() + "/out"});
+  ASSERT_TRUE(job.wait_for("started flight", std::chrono::seconds(60))) << job.output();
+  ASSERT_TRUE(status_shows(60, "MOTION ENGAGED", std::chrono::seconds(30))) << job.output();
+  ASSERT_EQ(run_command(console(60, "freeze")).exit_code, 0);
+  std::this_thread::sleep_for(std::chrono::seconds(7));  // longer than the scenario has left
+  EXPECT_TRUE(job.running()) << "the session ended while frozen:\n" << job.output();
+  EXPECT_TRUE(status_shows(60, "MOTION ENGAGED", std::chrono::seconds(2))) << job.output();
+  ASSERT_EQ(run_command(console(60, "resume")).exit_code, 0);
+  const CommandResult sc = run_command(console(60, "scenario " + second));
+  ASSERT_EQ(sc.exit_code, 0) << sc.output;
+  ASSERT_TRUE(status_shows(60, "flight periodic", std::chrono::seconds(20))) << job.output();
+  const auto flying = std::chrono::steady_clock::now();
+  ASSERT_TRUE(job.wait_exit(std::chrono::seconds(60))) << job.output();
+  const double flown =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - flying).count();
+  EXPECT_GT(flown, 4.0) << "the session ended before the second scenario's end";
+  EXPECT_EQ(job.exit_code(), 0) << job.output();
+  EXPECT_NE(job.output().find("PARKED"), std::string::npos) << job.output();
 }
 
 }  // namespace

@@ -1,8 +1,10 @@
 #include "motioncue/config/washout_yaml.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <set>
@@ -67,6 +69,21 @@ ParamSetFile load_param_set(const std::string& path, double loop_dt) {
   return parse_param_set(read_text_file(path), path, loop_dt);
 }
 
+// The value to write: the shortest decimal of up to 15 digits that reads back as exactly `si`,
+// else the shortest that does at all (17 digits at most).
+std::string file_text(double si, double to_si) {
+  const double x = si / to_si, a = std::abs(x);
+  // Plain notation for whole-number magnitudes up to 15 digits (30, not 3e+01).
+  const int whole = a >= 1 && a < 1e15 ? static_cast<int>(std::floor(std::log10(a))) + 1 : 1;
+  char buf[32];
+  for (int p = 1; p <= 15; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", std::max(p, whole), x);
+    const double back = std::strtod(buf, nullptr) * to_si;
+    if (back == si) return buf;
+  }
+  return format_exact(file_value(si, to_si));
+}
+
 double file_value(double si, double to_si) {
   // The decimal written must give back exactly `si` when multiplied by to_si on load.
   double x = si / to_si;
@@ -80,13 +97,14 @@ double file_value(double si, double to_si) {
 std::string dump_param_set(const ParamSetFile& set) {
   const ParamSchema& schema = ParamSchema::instance();
   std::string out = "# motioncue washout parameter set (written by motioncue)\n";
+  for (const std::string& n : set.notes) out += "# " + n + "\n";
   out += "configuration: " + set.configuration + "\n";
   out += "cost_order: " + std::string(washout::cost_order_name(set.params.cost_order)) + "\n";
   for (const auto& g : ParamSchema::groups()) {
     out += g + ":\n";
     for (const auto& s : schema.specs()) {
       if (s.group != g) continue;
-      out += "  " + s.key + ": " + format_exact(file_value(s.get(set.params), s.to_si));
+      out += "  " + s.key + ": " + file_text(s.get(set.params), s.to_si);
       out += "  # " + s.symbol + ", " + s.unit + ": " + s.description + "\n";
     }
   }

@@ -121,6 +121,10 @@ void MotionBase::run_profile(double dt) {
 }
 
 bool MotionBase::engage(std::string* why) {
+  if (st_.emergency) {
+    if (why) *why = "emergency stop latched: reset first";
+    return false;
+  }
   if (st_.mode != Mode::kParked) {
     if (why) *why = std::string("cannot engage from ") + mode_name(st_.mode);
     return false;
@@ -150,17 +154,27 @@ bool MotionBase::park(std::string* why) {
   return true;
 }
 
-void MotionBase::emergency_stop() {
+void MotionBase::emergency_stop(bool latch) {
+  st_.emergency = st_.emergency || latch;
   park();
 }
 
 bool MotionBase::reset_fault(std::string* why) {
+  if (st_.emergency && st_.mode != Mode::kFault) {
+    if (st_.mode != Mode::kParked) {
+      if (why) *why = "still settling";
+      return false;
+    }
+    st_.emergency = false;  // at rest, parked: the stop is reset
+    return true;
+  }
   if (st_.mode != Mode::kFault || !targets_.empty()) {
     if (why) *why = st_.mode != Mode::kFault ? "no fault to reset" : "still settling";
     return false;
   }
   st_.mode = Mode::kParked;
   st_.fault.clear();
+  st_.emergency = false;
   return true;
 }
 

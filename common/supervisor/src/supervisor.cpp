@@ -1,6 +1,8 @@
 #include "motioncue/supervisor/supervisor.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "motioncue/files/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
@@ -36,28 +38,74 @@ Result Supervisor::check(const washout::WashoutParams& p) const {
   return {false, issues.front().name + ": " + issues.front().message};
 }
 
-Result Supervisor::set_one(const std::string& name, double value) {
+void Supervisor::record(const Origin& from, std::string what) {
+  if (history_.size() == kHistory) history_.erase(history_.begin());
+  history_.push_back({from, std::move(what)});
+}
+
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+}  // namespace
+
+Result Supervisor::set_one(const std::string& name, double value, const Origin& from) {
   const auto* spec = washout::ParamSchema::instance().find(name);
   if (spec == nullptr) return {false, "unknown parameter " + files::quoted(name)};
   if (!std::isfinite(value)) return {false, name + ": is not a finite number"};
   washout::WashoutParams candidate = target_.params;
+  const double before = spec->get(candidate) / spec->to_si;
   spec->ref(candidate) = value * spec->to_si;
   Result r = check(candidate);
-  if (!r.accepted) return r;
+  if (!r.accepted) {
+    if (r.reason.compare(0, name.size() + 1, name + ":") != 0)
+      r.reason = "with " + name + " = " + number(value) + ", " + r.reason;
+    return r;
+  }
   target_.params = candidate;
   ++revision_;
+  modified_ = true;
+  record(from, name + " " + number(before) + " -> " + number(value) + " (" + spec->unit + ")");
   return r;
 }
 
-Result Supervisor::set_all(const NamedSet& set) {
+Result Supervisor::set_all(const NamedSet& set, const Origin& from) {
   Result r = check(set.params);
   if (!r.accepted) return r;
   target_ = set;
   ++revision_;
+  modified_ = false;
+  record(from, "set " + set.name + " (whole)");
   return r;
 }
 
-bool Supervisor::on_phase(const PhaseFlags& flags) {
+Result Supervisor::select_pilot(const std::string& pilot, const NamedSet& set,
+                                std::optional<Schedule> schedule, const Origin& from) {
+  NamedSet target = set;
+  std::string phase, key;
+  if (schedule) {
+    std::tie(key, phase) = schedule->select(flags_);
+    target = schedule->sets.at(key);
+  }
+  Result r = check(target.params);
+  if (!r.accepted) return r;
+  schedule_ = std::move(schedule);
+  scheduled_set_ = key;
+  phase_ = phase;
+  target_ = target;
+  pilot_ = pilot;
+  ++revision_;
+  modified_ = false;
+  record(from, "pilot " + pilot + ": set " + target.name + (schedule_ ? " by its schedule" : ""));
+  return r;
+}
+
+bool Supervisor::on_phase(const PhaseFlags& flags, std::int64_t wall_ns) {
+  flags_ = flags;
   if (!schedule_) return false;
   const auto [set, phase] = schedule_->select(flags);
   phase_ = phase;
@@ -65,6 +113,8 @@ bool Supervisor::on_phase(const PhaseFlags& flags) {
   scheduled_set_ = set;
   target_ = schedule_->sets.at(set);
   ++revision_;
+  modified_ = false;
+  record({"schedule", "flight phase " + phase, wall_ns}, "set " + set + " (whole)");
   return true;
 }
 

@@ -84,6 +84,7 @@ void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const plat
   put(s.attitude(), pose.beta);
   set_text(s.fault(), b.fault);
   s.faults(b.faults);
+  s.emergency_stop(b.emergency);
   s.setpoint_clips(b.clamps);
   s.brake_overrides(b.brake_overrides);
   s.invalid_steps(b.invalid_steps);

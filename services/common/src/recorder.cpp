@@ -159,6 +159,10 @@ std::size_t Recorder::poll() {
     r.state_csv.value(static_cast<double>(s.brake_overrides()));
     r.state_csv.end_row();
     stats_.mode = s.mode();
+    for (std::size_t i = 0; i < 3; ++i) {
+      stats_.achieved[i] = s.position()[i];
+      stats_.achieved[3 + i] = s.attitude()[i];
+    }
     stats_.faults = s.faults();
     stats_.setpoint_clips = s.setpoint_clips();
     stats_.commands_received = s.commands_received();
@@ -174,6 +178,8 @@ std::size_t Recorder::poll() {
     r.phase_csv.value(f.turbulence_level());
     r.phase_csv.value(static_cast<unsigned>(f.frozen()));
     r.phase_csv.end_row();
+    stats_.scenario_left = f.scenario_left_s();
+    stats_.frozen = f.frozen();
     ++counts_.phase;
   }
   msg::ParamStatus ps;

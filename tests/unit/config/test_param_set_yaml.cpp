@@ -69,6 +69,15 @@ TEST(ParamSetYaml, StoreThenLoadGivesIdenticalValues) {
     EXPECT_EQ(g.params, f.params) << name;
     EXPECT_EQ(g.configuration, f.configuration);
   }
+  // Values read as written where that is exact (30, not 29.999999999999996), and the notes
+  // (who stored it, when, from which set) as comments at the top.
+  ParamSetFile f = load_param_set(test::washout_config("AW4G"));
+  f.notes = {"stored by a@b at noon", "base set AW4G, unmodified"};
+  const std::string text = dump_param_set(f);
+  EXPECT_NE(text.find("  w_limit_dps: 30  #"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n# stored by a@b at noon\n# base set AW4G, unmodified\n"),
+            std::string::npos)
+      << text;
   std::remove(tmp.c_str());
 }
 

@@ -334,5 +334,35 @@ TEST(MotionBase, EmergencyStopDuringEngagingSettlesWithoutAStep) {
   EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
 }
 
+// An emergency stop is latched: shown as such after the base parked, no engage until a reset,
+// and no reset while it still settles. A park is not latched; nor is the local stop input's.
+TEST(MotionBase, AnEmergencyStopIsLatchedUntilReset) {
+  const Geometry g = testing::default_geometry();
+  Rig r(g, g.neutral);
+  r.engage_at_neutral();
+  follow_for(r, 1.0);
+  r.base.emergency_stop();
+  EXPECT_TRUE(r.base.status().emergency);
+  std::string why;
+  EXPECT_FALSE(r.base.reset_fault(&why));
+  EXPECT_EQ(why, "still settling");
+  ASSERT_TRUE(r.run_until(Mode::kParked, 60000));
+  EXPECT_TRUE(r.base.status().emergency);
+  EXPECT_FALSE(r.base.engage(&why));
+  EXPECT_EQ(why, "emergency stop latched: reset first");
+  EXPECT_EQ(r.base.status().mode, Mode::kParked);
+  EXPECT_TRUE(r.base.reset_fault());
+  EXPECT_FALSE(r.base.status().emergency);
+  EXPECT_TRUE(r.base.engage());
+  ASSERT_TRUE(r.run_until(Mode::kEngaged, 60000));
+  r.base.park();
+  ASSERT_TRUE(r.run_until(Mode::kParked, 60000));
+  EXPECT_FALSE(r.base.status().emergency);
+  EXPECT_TRUE(r.base.engage());
+  r.base.emergency_stop(/*latch=*/false);
+  EXPECT_FALSE(r.base.status().emergency);
+  EXPECT_EQ(r.mon.violations(), 0) << r.mon.first_violation();
+}
+
 }  // namespace
 }  // namespace motioncue::platform

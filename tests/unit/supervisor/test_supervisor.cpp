@@ -106,5 +106,33 @@ TEST(SupervisorYaml, SchedulesAndPilotsAreCheckedOnLoad) {
   std::remove(bad.c_str());
 }
 
+// The history: each applied change with its origin, the latest kHistory; a refused change is
+// not in it; one parameter changed marks the set modified, a whole set clears it. A change that
+// makes another parameter invalid says which change did it.
+TEST(Supervisor, KeepsAHistoryOfAppliedChangesAndMarksAModifiedSet) {
+  Supervisor s(load("AW4G"), 0.002);
+  EXPECT_FALSE(s.modified());
+  EXPECT_TRUE(s.history().empty());
+  ASSERT_TRUE(s.set_one("sway_roll.W3", 450, {"instructor", "console a@b", 7}).accepted);
+  EXPECT_TRUE(s.modified());
+  ASSERT_EQ(s.history().size(), 1u);
+  EXPECT_EQ(s.history()[0].what, "sway_roll.W3 50 -> 450 (-)");
+  EXPECT_EQ(s.history()[0].origin.who, "instructor");
+  EXPECT_EQ(s.history()[0].origin.source, "console a@b");
+  EXPECT_EQ(s.history()[0].origin.wall_ns, 7);
+  ASSERT_TRUE(s.set_one("surge_pitch.P30", 20).accepted);
+  ASSERT_TRUE(s.set_one("surge_pitch.P23_band_hi", 100).accepted);
+  const Result r = s.set_one("surge_pitch.G3", 1);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.reason.rfind("with surge_pitch.G3 = 1, surge_pitch.P20", 0), 0u) << r.reason;
+  EXPECT_EQ(s.history().size(), 3u);  // the refused one is not there
+  ASSERT_TRUE(s.set_all(load("AW2G"), {"instructor", "console c@d", 9}).accepted);
+  EXPECT_FALSE(s.modified());
+  EXPECT_EQ(s.history().back().what, "set AW2G (whole)");
+  for (int k = 0; k < 40; ++k) ASSERT_TRUE(s.set_one("sway_roll.W3", 100 + k).accepted);
+  EXPECT_EQ(s.history().size(), Supervisor::kHistory);
+  EXPECT_EQ(s.history().back().what, "sway_roll.W3 138 -> 139 (-)");
+}
+
 }  // namespace
 }  // namespace motioncue::supervisor

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "motioncue/washout/params.hpp"
 
@@ -12,6 +13,7 @@ inline constexpr double kNominalLoopDt = 1.0 / 500.0;  // s: the suite's default
 struct ParamSetFile {
   std::string configuration;  // name, e.g. "AW4G"
   washout::WashoutParams params;
+  std::vector<std::string> notes;  // written as comments at the top (who stored it, when, ...)
 };
 
 // Every schema key of every section is required; unknown keys, values out of bounds, and sets
@@ -24,6 +26,10 @@ ParamSetFile parse_param_set(const std::string& text, const std::string& source,
 std::string dump_param_set(const ParamSetFile& set);
 // Writes to a temporary file next to `path` and renames it: never half a file.
 void store_param_set(const std::string& path, const ParamSetFile& set);
+
+// The value in file units that gives back exactly `si` when multiplied by `to_si` (as a loader
+// does): what a set sent in file units must carry, so that it arrives bit for bit.
+double file_value(double si, double to_si);
 
 // Shortest text that reads back as exactly v.
 std::string format_exact(double v);

@@ -87,6 +87,7 @@ struct BaseStatus {
   DriverFeedback feedback;
   std::string fault;
   std::uint64_t faults = 0;
+  bool emergency = false;               // an emergency stop latched: reset before the next engage
   std::uint64_t clamps = 0;             // ticks in which the last clamp to the stroke acted
   std::uint64_t brake_overrides = 0;    // actuator ticks in which the brake envelope overrode
                                         // tracking (the base held itself off an end)
@@ -104,8 +105,11 @@ class MotionBase {
   // Requests; each returns false with `why` when refused in the present mode.
   bool engage(std::string* why = nullptr);
   bool park(std::string* why = nullptr);  // settle to neutral, then park
-  void emergency_stop();                  // settle now, from any moving mode
-  bool reset_fault(std::string* why = nullptr);
+  // Settle now, from any moving mode. Latched (the default): shown in status().emergency and no
+  // engage is obeyed until a reset, once the base is at rest (a local stop input, whose own
+  // release is its reset, does not latch).
+  void emergency_stop(bool latch = true);
+  bool reset_fault(std::string* why = nullptr);  // a fault, or a latched emergency stop
 
   // A new actuator command. A fresh one (after the previous) restarts the watchdog.
   void command(const BaseCommand& c);

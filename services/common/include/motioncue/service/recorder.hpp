@@ -18,9 +18,12 @@ struct RecorderCounts {
 
 // What the recorded samples showed, for a launcher's progress line and summary.
 struct RecorderStats {
-  double t = 0;                         // s: latest aircraft sample time
-  double altitude = 0, airspeed = 0;    // m, m/s
-  double pose[6] = {0, 0, 0, 0, 0, 0};  // latest platform pose: m, rad
+  double t = 0;                             // s: latest aircraft sample time
+  double altitude = 0, airspeed = 0;        // m, m/s
+  double pose[6] = {0, 0, 0, 0, 0, 0};      // latest platform pose (the washout's command): m, rad
+  double achieved[6] = {0, 0, 0, 0, 0, 0};  // latest pose of the base itself (measured): m, rad
+  double scenario_left = -1;                // s: of the flight's scenario (-1 not yet known)
+  bool frozen = false;
   double max_abs[6] = {0, 0, 0, 0, 0, 0};
   unsigned long long limited_commands = 0, hard_clips = 0, faults = 0;
   unsigned long long setpoint_clips = 0;     // the platform's last clamp to the stroke
