@@ -110,13 +110,5 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const cli::UsageError& e) {
-    std::cerr << "motioncue-offline: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {  // configuration and input errors: file, line, field
-    std::cerr << "motioncue-offline: " << e.what() << "\n";
-    return 1;
-  }
+  return cli::tool_main("motioncue-offline", argc, argv, run);
 }

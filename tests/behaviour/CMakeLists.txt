@@ -2,3 +2,5 @@
 motioncue_test(test_offline_runner SOURCES test_offline_runner.cpp LIBS motioncue_offline motioncue_config)
 add_dependencies(test_offline_runner motioncue-offline)
 motioncue_test(test_no_bump SOURCES test_no_bump.cpp LIBS motioncue_washout motioncue_offline motioncue_config)
+motioncue_test(test_omct_tool SOURCES test_omct_tool.cpp LIBS motioncue_offline motioncue_config)
+add_dependencies(test_omct_tool motioncue-omct motioncue-offline)

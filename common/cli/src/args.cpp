@@ -1,4 +1,5 @@
 #include "motioncue/cli/args.hpp"
+#include <cstdio>
 
 #include "motioncue/files/read_file.hpp"
 #include "motioncue/files/yaml_duplicates.hpp"
@@ -169,6 +170,19 @@ std::string Args::help() const {
     h += left + o.help + (o.def ? " (default " + *o.def + ")" : "") + "\n";
   }
   return h;
+}
+
+int tool_main(const char* program, int argc, char** argv,
+              const std::function<int(int, char**)>& run) {
+  try {
+    return run(argc, argv);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 }  // namespace motioncue::cli

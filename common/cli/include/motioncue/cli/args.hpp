@@ -2,6 +2,7 @@
 // the declaration. Errors are thrown as UsageError with a message for the user.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -56,5 +57,10 @@ class Args {
   std::map<std::string, std::string> origins_;  // option -> "FILE:LINE: key" (from a file)
   std::vector<std::string> rest_;
 };
+
+// The main of a tool without DDS: runs `run`, and says "PROGRAM: message" for an error: exit 2
+// for bad usage, 1 for any other (configuration and input errors name file, line and field).
+int tool_main(const char* program, int argc, char** argv,
+              const std::function<int(int, char**)>& run);
 
 }  // namespace motioncue::cli
