@@ -67,6 +67,14 @@ class Tmux {
   bool wait_in_history(const std::string& text, std::chrono::seconds timeout) {
     return until([&] { return history().find(text) != std::string::npos; }, timeout);
   }
+  bool wait_for_first_line_within(std::size_t cols, std::chrono::seconds timeout) {
+    return until(
+        [&] {
+          const std::string l = first_line();
+          return l.size() <= cols && l.find("MOTION") != std::string::npos;
+        },
+        timeout);
+  }
   bool wait_gone(const std::string& text, std::chrono::seconds timeout) {
     return until([&] { return screen().find(text) == std::string::npos; }, timeout);
   }
@@ -81,6 +89,10 @@ class Tmux {
   }
   // The whole scrollback and screen, oldest first.
   std::string history() { return run_command(tmux("capture-pane -p -S - -t s")).output; }
+  void resize(int cols, int rows) {
+    run_command(
+        tmux("resize-window -t s -x " + std::to_string(cols) + " -y " + std::to_string(rows)));
+  }
   // What the program writes, raw, appended to `file` from now on.
   void pipe_to(const std::string& file) {
     run_command(tmux("pipe-pane -o -t s 'cat >> " + file + "'"));
@@ -333,6 +345,16 @@ TEST(Console, StaleSourcesShowTheirAgeAndALostPlatformRaisesAnAlarm) {
   Tmux t(console(58, ""), 80, 24);
   ASSERT_TRUE(t.wait_for("MOTION ENGAGED", std::chrono::seconds(30))) << t.screen();
   ASSERT_TRUE(t.wait_for("set AW4G", std::chrono::seconds(10))) << t.screen();
+  // A resize: the bar is fitted anew (here from 80 columns to 40, and back).
+  EXPECT_GT(t.first_line().size(), 50u) << t.first_line();
+  t.resize(40, 16);
+  EXPECT_TRUE(t.wait_for_first_line_within(40, std::chrono::seconds(5))) << t.first_line();
+  // Fitted anew, not cut by the terminal: the items that do not fit are gone whole.
+  EXPECT_TRUE(t.wait_gone("parameters in", std::chrono::seconds(5))) << t.first_line();
+  EXPECT_NE(t.first_line().find("MOTION ENGAGED | set AW4G"), std::string::npos)
+      << t.first_line();
+  t.resize(80, 24);
+  EXPECT_TRUE(t.wait_for_first_line_within(80, std::chrono::seconds(5))) << t.first_line();
   s.child("supervisor").kill9();
   const auto killed = std::chrono::steady_clock::now();
   ASSERT_TRUE(t.wait_for("SUPERVISOR SILENT", std::chrono::seconds(10))) << t.screen();

@@ -1,4 +1,5 @@
 #include "motioncue/cli/args.hpp"
+
 #include <cstdio>
 
 #include "motioncue/files/read_file.hpp"
