@@ -9,6 +9,7 @@
 #include "motioncue/cli/args.hpp"
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/runner.hpp"
@@ -28,6 +29,8 @@ int run(int argc, char** argv) {
   args.option("--input", "FILE.csv",
               "aircraft motion: t,fx,fy,fz,p,q,r[,on_ground,touchdown,turbulence]")
       .option("--scenario", "NAME", "a built-in idealised input instead of --input")
+      .option("--flight-scenario", "FILE.yaml",
+              "a flight model's scenario (configs/scenarios/, e.g. the 747-like manoeuvres)")
       .option("--params", "FILE.yaml", "washout parameter set (configs/washout/*.yaml)")
       .option("--rate", "HZ",
               "resample the input to this rate (default: the input's own; 500 for scenarios)")
@@ -58,12 +61,20 @@ int run(int argc, char** argv) {
       std::cout << s.name << "  (" << s.duration_s << " s)  " << s.formula << "\n";
     return 0;
   }
-  if (args.has("--input") == args.has("--scenario"))
-    throw cli::UsageError("give exactly one of --input FILE.csv or --scenario NAME");
+  if (static_cast<int>(args.has("--input")) + args.has("--scenario") +
+          args.has("--flight-scenario") !=
+      1)
+    throw cli::UsageError(
+        "give exactly one of --input FILE.csv, --scenario NAME or --flight-scenario FILE.yaml");
 
   offline::Track track;
   std::string source;
-  if (args.has("--scenario")) {
+  if (args.has("--flight-scenario")) {  // the flight model's scenarios, flown offline
+    source = args.get("--flight-scenario");
+    const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
+    if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+    track = config::load_flight_scenario(source, rate).flight.track;
+  } else if (args.has("--scenario")) {
     source = args.get("--scenario");
     const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
     if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");

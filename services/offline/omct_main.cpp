@@ -39,10 +39,11 @@ void write_csv(const std::string& path, const std::vector<offline::OmctPoint>& p
 std::vector<offline::OmctPoint> measure(const washout::WashoutParams& params,
                                         const platform::Geometry& g,
                                         const std::array<double, 6>& amplitudes,
-                                        const offline::OmctOptions& o) {
+                                        const offline::OmctOptions& o,
+                                        const std::vector<double>& frequencies) {
   std::vector<offline::OmctPoint> all;
   for (int run = 0; run < 6; ++run)
-    for (double w : offline::omct_frequencies()) {
+    for (double w : frequencies) {
       const auto pts =
           offline::omct_run(params, g, run, w, amplitudes[static_cast<std::size_t>(run)], o);
       all.insert(all.end(), pts.begin(), pts.end());
@@ -67,6 +68,7 @@ int run(int argc, char** argv) {
       .flag("--washout-only", "measure the washout's own outputs only")
       .flag("--with-washout", "also the washout's own outputs (omct_washout.csv, dashed)")
       .flag("--no-plot", "write the CSV only")
+      .option("--frequency", "RAD_S", "measure at this frequency only (not one of the twelve)")
       .option("--plot-script", "FILE.py", "the plotting script", std::string(MOTIONCUE_PLOT_SCRIPT))
       .option("--python", "PROGRAM", "the Python with matplotlib (Debian's python3-matplotlib)",
               "/usr/bin/python3");
@@ -87,7 +89,14 @@ int run(int argc, char** argv) {
   offline::OmctOptions o;
   o.rate_hz = rate;
   o.washout_only = args.has("--washout-only");
-  const auto points = measure(set.params, g, amplitudes, o);
+  std::vector<double> frequencies;
+  for (double w : offline::omct_frequencies()) frequencies.push_back(w);
+  if (args.has("--frequency")) {
+    const double w = args.get_double("--frequency");
+    if (!(w >= 0.01 && w <= 100)) throw cli::UsageError("--frequency must be in [0.01, 100] rad/s");
+    frequencies = {w};
+  }
+  const auto points = measure(set.params, g, amplitudes, o, frequencies);
   write_csv(out + "/omct.csv", points);
   std::size_t unsteady = 0, limited = 0, distorted = 0;
   for (const auto& p : points) {
@@ -102,7 +111,7 @@ int run(int argc, char** argv) {
       out.c_str(), unsteady, limited, distorted, 100 * o.distortion_limit);
   if (args.has("--with-washout") && !o.washout_only) {
     o.washout_only = true;
-    write_csv(out + "/omct_washout.csv", measure(set.params, g, amplitudes, o));
+    write_csv(out + "/omct_washout.csv", measure(set.params, g, amplitudes, o, frequencies));
   }
   if (!args.has("--no-plot")) {
     const std::string cmd = "'" + args.get("--python") + "' '" + args.get("--plot-script") + "' '" +
