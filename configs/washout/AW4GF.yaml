@@ -31,6 +31,7 @@ surge_pitch:
   K1: 25
   K2: 10
   tilt_rate_limit_dps: 3  # 3 deg/s pitch, 2 deg/s roll (paper)
+  tilt_accel_limit_dps2: 0  # not from the paper: 0 keeps its tilt-rate limit alone
   K3: 1
   P23_band_lo: 0.25  # not from the paper: P2, P3 kept within 1/4..4 of reference
   P23_band_hi: 4
@@ -60,6 +61,7 @@ sway_roll:
   K1: 25
   K2: 10
   tilt_rate_limit_dps: 2  # 3 deg/s pitch, 2 deg/s roll (paper)
+  tilt_accel_limit_dps2: 0  # not from the paper: 0 keeps its tilt-rate limit alone
   K3: 1
   P23_band_lo: 0.25  # not from the paper: P2, P3 kept within 1/4..4 of reference
   P23_band_hi: 4

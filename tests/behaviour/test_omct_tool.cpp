@@ -97,16 +97,16 @@ TEST(HistoryPlot, DrawsAnOfflineRunWithItsLengthsAndReach) {
 TEST(Report, IsGeneratedForEverySetAndInput) {
   const std::string dir = ::testing::TempDir() + "/report_" + std::to_string(::getpid());
   const auto r = run_command("/usr/bin/python3 " + std::string(MOTIONCUE_SOURCE_DIR) +
-                             "/services/offline/report.py --bin " +
-                             std::string(MOTIONCUE_BIN_DIR) + " --out " + dir);
+                             "/services/offline/report.py --bin " + std::string(MOTIONCUE_BIN_DIR) +
+                             " --out " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(dir + "/report.md");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string md = ss.str();
-  for (const char* section : {"## long-double-pulse", "## vert-double-pulse",
-                              "## uncoordinated-roll", "## yaw-ramp", "## turn-entries",
-                              "## pushover-pullup", "## OMCT at 1 rad/s"})
+  for (const char* section :
+       {"## long-double-pulse", "## vert-double-pulse", "## uncoordinated-roll", "## yaw-ramp",
+        "## turn-entries", "## pushover-pullup", "## OMCT at 1 rad/s"})
     EXPECT_NE(md.find(section), std::string::npos) << section;
   for (const char* set : {"| CW |", "| AW4G |", "| AWPLGF |", "| GROUND |"})
     EXPECT_NE(md.find(set), std::string::npos) << set;

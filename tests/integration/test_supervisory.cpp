@@ -351,8 +351,7 @@ TEST(Console, StaleSourcesShowTheirAgeAndALostPlatformRaisesAnAlarm) {
   EXPECT_TRUE(t.wait_for_first_line_within(40, std::chrono::seconds(5))) << t.first_line();
   // Fitted anew, not cut by the terminal: the items that do not fit are gone whole.
   EXPECT_TRUE(t.wait_gone("parameters in", std::chrono::seconds(5))) << t.first_line();
-  EXPECT_NE(t.first_line().find("MOTION ENGAGED | set AW4G"), std::string::npos)
-      << t.first_line();
+  EXPECT_NE(t.first_line().find("MOTION ENGAGED | set AW4G"), std::string::npos) << t.first_line();
   t.resize(80, 24);
   EXPECT_TRUE(t.wait_for_first_line_within(80, std::chrono::seconds(5))) << t.first_line();
   s.child("supervisor").kill9();

@@ -10,8 +10,9 @@ namespace motioncue::washout {
 bool operator==(const ChannelParams& a, const ChannelParams& b) {
   return a.K_t == b.K_t && a.K_r == b.K_r && a.f_limit == b.f_limit && a.w_limit == b.w_limit &&
          a.P0 == b.P0 && a.G == b.G && a.W == b.W && a.K1 == b.K1 && a.K2 == b.K2 &&
-         a.tilt_rate_limit == b.tilt_rate_limit && a.K3 == b.K3 && a.K4 == b.K4 && a.Kzb == b.Kzb &&
-         a.band_lo == b.band_lo && a.band_hi == b.band_hi;
+         a.tilt_rate_limit == b.tilt_rate_limit && a.tilt_accel_limit == b.tilt_accel_limit &&
+         a.K3 == b.K3 && a.K4 == b.K4 && a.Kzb == b.Kzb && a.band_lo == b.band_lo &&
+         a.band_hi == b.band_hi;
 }
 
 bool operator==(const WashoutParams& a, const WashoutParams& b) {
@@ -112,6 +113,11 @@ ParamSchema::ParamSchema() {
       // Not zero: a zero limit freezes the tilt wherever it stands.
       add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0.1, 10, 1, "tilt-rate limit").field =
           &ChannelParams::tilt_rate_limit;
+      // Not the paper's: 0 keeps its behaviour. Above 0, the tilt rate changes no faster than
+      // this, so that the pilot's head does not feel the rate limit let go (omega_dot x r_p).
+      add("tilt_accel_limit_dps2", "LIM_a", "deg/s^2", kDegToRad, 0, 1000, 10,
+          "tilt angular-acceleration limit (0: none)")
+          .field = &ChannelParams::tilt_accel_limit;
     }
     add("K3", "K_" + sfx + "3", "1/s", 1, 0.001, 50, 0.2, "rotational high-pass break frequency")
         .field = &ChannelParams::K3;

@@ -17,6 +17,18 @@ bool within(const Vec3& v, double m) {
   return std::abs(v[0]) <= m && std::abs(v[1]) <= m && std::abs(v[2]) <= m;
 }
 
+// The tilt x (rate v) following the tilt low-pass y (rate yd) within a rate limit r and an
+// acceleration limit a: it closes the gap no faster than it can stop (sqrt(2 a |e|) relative to
+// the target), and its rate changes by at most a dt a pass. Returns the new rate.
+double accel_limited_step(double& x, double v, double y, double yd, double r, double a, double dt) {
+  const double e = y - x;
+  const double w = std::copysign(std::min(std::abs(e) / dt, std::sqrt(2 * a * std::abs(e))), e);
+  const double v_des = std::clamp(yd + w, -r, r);
+  const double v_new = v + std::clamp(v_des - v, -a * dt, a * dt);
+  x += dt * v_new;
+  return v_new;
+}
+
 }  // namespace
 
 WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head)
@@ -137,7 +149,11 @@ void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
     const double bLdd = target - k.K1 * s.bL - k.K2 * s.bLd;  // (2b)
     s.bLd += dt * bLdd;
     s.bL += dt * s.bLd;
-    s.bTd = rate_limit_step(s.bT, s.bL, k.tilt_rate_limit, dt);  // LIM in (2d)
+    if (k.tilt_accel_limit > 0)  // the project's smooth alternative: rate and acceleration
+      s.bTd =
+          accel_limited_step(s.bT, s.bTd, s.bL, s.bLd, k.tilt_rate_limit, k.tilt_accel_limit, dt);
+    else
+      s.bTd = rate_limit_step(s.bT, s.bL, k.tilt_rate_limit, dt);  // LIM in (2d)
   }
 
   out_.beta[r] = s.bT + s.bH;  // (2d)

@@ -22,8 +22,9 @@ TEST(Schema, DeclaresEveryFieldOnceWithBoundsAndRates) {
     EXPECT_EQ(schema.find(s.name), &s);
   }
   // Per pair: 2 scales, 2 limits, 4 references, 4 slopes, 10 weights, K3, band (2);
-  // tilt (3) on surge/pitch and sway/roll; K4 and Kzb on heave/yaw.
-  EXPECT_EQ(schema.size(), 3u * 25u + 2u * 3u + 2u);
+  // tilt (K1, K2, rate limit, acceleration limit) on surge/pitch and sway/roll; K4 and Kzb on
+  // heave/yaw.
+  EXPECT_EQ(schema.size(), 3u * 25u + 2u * 4u + 2u);
   EXPECT_NE(schema.find("sway_roll.tilt_rate_limit_dps"), nullptr);
   EXPECT_EQ(schema.find("heave_yaw.tilt_rate_limit_dps"), nullptr);
   EXPECT_NE(schema.find("heave_yaw.Kzb"), nullptr);
