@@ -29,7 +29,6 @@
 
 #include <atomic>
 #include <cerrno>
-#include <climits>
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
@@ -418,7 +417,7 @@ washout::WashoutParams params_of(const msg::ParamTargets& t) {
 }
 
 std::string answer_prefix(int rc) {
-  return rc == 1 ? "refused: " : rc == 3 ? "no answer: " : rc == 4 ? "" : "";
+  return rc == 1 ? "refused: " : rc == 3 ? "no answer: " : "";  // 4: the reason says "cancelled"
 }
 
 // ---- the actions, shared by the subcommands and the menu ----

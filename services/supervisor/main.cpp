@@ -111,6 +111,7 @@ int run(cli::Args& args) {
 
   msg::ParamRequest req;
   msg::FlightPhase phase;
+  std::uint64_t published_changes = 0;
   std::int64_t next_status = 0;
   while (!bus::stop_requested()) {
     bool changed = false;
@@ -159,9 +160,8 @@ int run(cli::Args& args) {
       st.schedule_phase(sup.phase());
       st.pilot(sup.pilot());
       st.modified(sup.modified());
-      if (st.history().size() != sup.history().size() ||
-          (!sup.history().empty() &&
-           st.history().back().wall_time_ns() != sup.history().back().origin.wall_ns)) {
+      if (sup.changes() != published_changes) {  // the history only when it changed
+        published_changes = sup.changes();
         st.history().clear();
         for (const supervisor::Change& c : sup.history()) {
           msg::ChangeRecord rec;

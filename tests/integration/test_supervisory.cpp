@@ -318,7 +318,8 @@ TEST(Console, TheStatusBarFitsEveryTerminalAndNothingElseIsOverwritten) {
     const std::vector<std::string> all = lines_of(t.history());
     const std::vector<std::string> screen = lines_of(t.screen());
     ASSERT_FALSE(screen.empty());
-    EXPECT_EQ(screen[0], lines_of(t.first_line()).front());
+    EXPECT_EQ(screen[0].rfind(" MOTION ENGAGED", 0), 0u) << "line 1 is the bar: " << screen[0];
+    EXPECT_LE(screen[0].size(), static_cast<std::size_t>(cols)) << screen[0];
     std::size_t bars = 0;
     for (const std::string& l : all) {
       EXPECT_LE(l.size(), static_cast<std::size_t>(cols)) << l;

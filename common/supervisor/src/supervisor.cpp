@@ -41,6 +41,7 @@ Result Supervisor::check(const washout::WashoutParams& p) const {
 void Supervisor::record(const Origin& from, std::string what) {
   if (history_.size() == kHistory) history_.erase(history_.begin());
   history_.push_back({from, std::move(what)});
+  ++changes_;
 }
 
 namespace {

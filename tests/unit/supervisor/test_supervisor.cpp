@@ -131,6 +131,7 @@ TEST(Supervisor, KeepsAHistoryOfAppliedChangesAndMarksAModifiedSet) {
   EXPECT_EQ(s.history().back().what, "set AW2G (whole)");
   for (int k = 0; k < 40; ++k) ASSERT_TRUE(s.set_one("sway_roll.W3", 100 + k).accepted);
   EXPECT_EQ(s.history().size(), Supervisor::kHistory);
+  EXPECT_EQ(s.changes(), 4u + 40u);  // every applied change counted, past the kept ones
   EXPECT_EQ(s.history().back().what, "sway_roll.W3 138 -> 139 (-)");
 }
 

@@ -90,6 +90,7 @@ class Supervisor {
   // The latest applied changes, oldest first (at most kHistory).
   static constexpr std::size_t kHistory = 32;
   const std::vector<Change>& history() const { return history_; }
+  std::uint64_t changes() const { return changes_; }  // recorded since the start
 
  private:
   Result check(const washout::WashoutParams& p) const;
@@ -104,6 +105,7 @@ class Supervisor {
   std::string pilot_ = "none";
   PhaseFlags flags_;  // the latest flight phase flags
   std::vector<Change> history_;
+  std::uint64_t changes_ = 0;
 };
 
 }  // namespace motioncue::supervisor
