@@ -2,7 +2,7 @@ motioncue_test(test_washout
   SOURCES washout/test_frames.cpp washout/test_cost.cpp washout/test_transfer_functions.cpp
           washout/test_adaptation.cpp washout/test_gradient.cpp washout/test_washback.cpp
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
-          washout/test_tilt_accel.cpp
+          washout/test_tilt_accel.cpp washout/test_golden.cpp
   LIBS motioncue_washout motioncue_config)
 motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp config/test_read_file.cpp
                LIBS motioncue_config motioncue_files)
@@ -10,7 +10,7 @@ motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flig
                offline/test_freeze.cpp LIBS motioncue_offline motioncue_config)
 motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
-          platform/test_base_safety.cpp
+          platform/test_base_safety.cpp platform/test_golden.cpp
           platform/test_geometry_yaml.cpp
   LIBS motioncue_platform motioncue_config)
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
