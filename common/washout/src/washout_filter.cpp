@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "motioncue/washout/cost.hpp"
 #include "motioncue/washout/param_schema.hpp"
@@ -29,10 +30,18 @@ double accel_limited_step(double& x, double v, double y, double yd, double r, do
   return v_new;
 }
 
+// Bounds of P1..P4 (ALGORITHM.md, one pass): gains within [0, reference], P2 and P3 within
+// their band around their references.
+std::pair<std::array<double, 4>, std::array<double, 4>> bounds(const ChannelParams& k) {
+  return {{0, k.band_lo * k.P0[1], k.band_lo * k.P0[2], 0},
+          {k.P0[0], k.band_hi * k.P0[1], k.band_hi * k.P0[2], k.P0[3]}};
+}
+
 }  // namespace
 
 WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head)
-    : params_(params), r_p_(pilot_head) {
+    : r_p_(pilot_head) {
+  set_params(params);
   // A P whose slope is zero returns to its reference at the rate declared for that reference.
   const ParamSchema& schema = ParamSchema::instance();
   for (std::size_t c = 0; c < kNumPairs; ++c)
@@ -55,6 +64,24 @@ void WashoutFilter::reset() {
 
 void WashoutFilter::set_params(const WashoutParams& params) {
   params_ = params;
+  const auto nonzero = [](double v) { return v != 0; };
+  for (std::size_t c = 0; c < kNumPairs; ++c) {
+    const ChannelParams& k = params_.ch[c];
+    weighted_[c] = std::any_of(k.W.begin(), k.W.end(), nonzero);
+    held_[c] = std::none_of(k.G.begin(), k.G.end(), nonzero);
+    const auto [lo, hi] = bounds(k);
+    for (std::size_t i = 0; i < 4; ++i) {
+      held_P_[c][i] = std::clamp(k.P0[i] + 0.0, lo[i], hi[i]);  // as adapt() with d = +0
+      held_d_[c][i] = held_P_[c][i] - k.P0[i];
+    }
+  }
+}
+
+template <CostOrder N>
+void WashoutFilter::adapt_pairs(double dt) {
+  adapt<N, kX>(dt);
+  adapt<N, kY>(dt);
+  adapt<N, kZ>(dt);
 }
 
 bool WashoutFilter::step(const WashoutInput& in, double dt) {
@@ -79,13 +106,27 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
 
   // 2. To the inertial frame with the attitude of the previous pass: a_c = L_IS f_1 + g_I
   //    (1a generalised), beta_c_dot = T_S omega_1 (1b generalised).
-  out_.a_c = rotation_is(trig_) * f1 + Vec3(0, 0, kGravity);
+  out_.a_c = RotationIS(trig_) * f1 + Vec3(0, 0, kGravity);
   out_.beta_c_dot = euler_rates_from_body_rates(trig_, w1);
 
-  // 3-5. Channel pairs, then adaptation with the states of this pass.
-  for (std::size_t c = 0; c < kNumPairs; ++c) {
-    step_channel(c, f1, dt);
-    adapt(c, dt);
+  // 3-5. Channel pairs, then adaptation with the states of this pass (a pair's adaptation
+  //      reads only its own pair), each pair and the cost's order fixed at compile time.
+  step_channel<kX>(f1, dt);
+  step_channel<kY>(f1, dt);
+  step_channel<kZ>(f1, dt);
+  switch (params_.cost_order) {
+    case CostOrder::kTwo:
+      adapt_pairs<CostOrder::kTwo>(dt);
+      break;
+    case CostOrder::kFour:
+      adapt_pairs<CostOrder::kFour>(dt);
+      break;
+    case CostOrder::kSix:
+      adapt_pairs<CostOrder::kSix>(dt);
+      break;
+    case CostOrder::kPiecewiseLinear:
+      adapt_pairs<CostOrder::kPiecewiseLinear>(dt);
+      break;
   }
   form_outputs(dt);
   if (!state_finite()) {
@@ -96,28 +137,32 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
 }
 
 bool WashoutFilter::state_finite() const {
-  // One sum: a NaN or an infinity anywhere makes it non-finite. Every state reaches the outputs,
-  // the cost or the gradient within the pass (the sensitivities through dJ/dP).
-  double sum = 0;
-  for (std::size_t c = 0; c < kNumPairs; ++c) {
-    const ChannelState& s = ch_[c];
-    sum += s.xi + s.S + s.Sd + s.bH + s.bHd + s.chi + s.bL + s.bLd + s.bT + s.J;
-    for (std::size_t i = 0; i < 4; ++i) sum += s.P[i] + s.dJdP[i];
-    for (std::size_t i = 0; i < 3; ++i) sum += s.sig[i] + s.sigd[i];
-    sum += s.eta + s.zeta;
+  // One sum: a NaN or an infinity anywhere makes it non-finite (as would finite values near
+  // 1e308, of a filter long diverged), summed as a tree rather than one long chain of
+  // additions. Every state reaches the outputs, the cost or the gradient within the pass.
+  double acc = out_.w_S[0] + out_.w_S[1] + (out_.w_S[2] + out_.w_S_dot[0]) +
+               ((out_.w_S_dot[1] + out_.w_S_dot[2]) + (out_.f_p[0] + out_.f_p[1])) + out_.f_p[2];
+  for (const ChannelState& s : ch_) {
+    const double a = (s.xi + s.S) + (s.Sd + s.bH) + ((s.bHd + s.chi) + (s.bL + s.bT));
+    const double b =
+        (s.P[0] + s.P[1]) + (s.P[2] + s.P[3]) + ((s.dJdP[0] + s.dJdP[1]) + (s.dJdP[2] + s.dJdP[3]));
+    const double d = (s.sig[0] + s.sig[1]) + (s.sig[2] + s.sigd[0]) +
+                     ((s.sigd[1] + s.sigd[2]) + (s.eta + s.zeta));
+    acc += (a + b) + (d + (s.bLd + s.J));
   }
-  return std::isfinite(sum + out_.w_S.sum() + out_.w_S_dot.sum() + out_.f_p.sum());
+  return std::isfinite(acc);
 }
 
-void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
+template <std::size_t c>
+void WashoutFilter::step_channel(const Vec3& f1, double dt) {
   const ChannelParams& k = params_.ch[c];
   ChannelState& s = ch_[c];
-  const std::size_t r = kRotationAxisOfPair[c];
+  constexpr std::size_t r = kRotationAxisOfPair[c];
   const auto& P = s.P;  // from the previous pass (step 5)
 
   // Translational high-pass (2a). Heave first passes a fixed first-order high-pass.
   double u = out_.a_c[c];
-  if (c == kZ) {
+  if constexpr (c == kZ) {
     u = out_.a_c[kZ] - k.Kzb * s.xi;  // h = a_c^z - K_zb xi
     s.xi += dt * u;                   // xi_dot = h
   }
@@ -143,7 +188,7 @@ void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
   s.zeta += dt * s.eta;
 
   // Tilt coordination (2b), fixed, with the tracking tilt-rate limit of eq. (5) (2d).
-  if (c != kZ) {
+  if constexpr (c != kZ) {
     // Nose up for +x, roll left for +y: gravity then presses the pilot as acceleration would.
     const double target = c == kX ? k.K1 * f1[kX] / kGravity : -k.K1 * f1[kY] / kGravity;
     const double bLdd = target - k.K1 * s.bL - k.K2 * s.bLd;  // (2b)
@@ -160,49 +205,70 @@ void WashoutFilter::step_channel(std::size_t c, const Vec3& f1, double dt) {
   out_.beta_dot[r] = s.bTd + s.bHd;
 }
 
-void WashoutFilter::adapt(std::size_t c, double dt) {
+template <CostOrder N, std::size_t c>
+void WashoutFilter::adapt(double dt) {
   const ChannelParams& k = params_.ch[c];
   ChannelState& s = ch_[c];
-  const std::size_t r = kRotationAxisOfPair[c];
-  const CostOrder N = params_.cost_order;
+  constexpr std::size_t r = kRotationAxisOfPair[c];
 
-  // Errors of the pair from the states of this pass (ALGORITHM.md step 4).
-  std::array<double, 10> e;
-  e[0] = out_.a_c[c] - s.Sdd;                    // a_ref - S_ddot
-  e[1] = out_.beta_c_dot[r] - out_.beta_dot[r];  // rate error
-  e[2] = s.Sd;
-  e[3] = s.S;
-  e[4] = out_.beta_dot[r];
-  e[5] = out_.beta[r];
-  for (std::size_t i = 0; i < 4; ++i) e[6 + i] = s.P[i] - k.P0[i];
-
-  std::array<double, 10> cp;  // W_k c'(e_k)
   double J = 0;
-  for (std::size_t i = 0; i < 10; ++i) {
-    J += k.W[i] * cost_value(N, e[i]);  // (3)
-    cp[i] = k.W[i] * cost_slope(N, e[i]);
+  if (weighted_[c]) {
+    // Errors of the pair from the states of this pass (ALGORITHM.md step 4).
+    std::array<double, 10> e;
+    e[0] = out_.a_c[c] - s.Sdd;                    // a_ref - S_ddot
+    e[1] = out_.beta_c_dot[r] - out_.beta_dot[r];  // rate error
+    e[2] = s.Sd;
+    e[3] = s.S;
+    e[4] = out_.beta_dot[r];
+    e[5] = out_.beta[r];
+    for (std::size_t i = 0; i < 4; ++i) e[6 + i] = s.P[i] - k.P0[i];
+
+    // A term of zero weight adds +0 to J and a zero to each slope sum, which leaves every sum as
+    // it was (but for the sign of an all-zero gradient, and a step of G times a zero moves no d):
+    // it is skipped, so a classical set (every W zero) pays for no cost at all. step_channel()
+    // integrates the sensitivities whatever the weights: a live switch to G != 0 adapts from
+    // exact ones (tests/unit/washout/test_gradient.cpp).
+    std::array<double, 10> cp{};  // W_k c'(e_k)
+    for (std::size_t i = 0; i < 10; ++i) {
+      if (k.W[i] == 0) continue;
+      const CostTerm t = cost_term<N>(e[i]);
+      J += k.W[i] * t.value;  // (3)
+      cp[i] = k.W[i] * t.slope;
+    }
+    for (std::size_t i = 0; i < 3; ++i)
+      s.dJdP[i] = -cp[0] * s.sigdd[i] + cp[2] * s.sigd[i] + cp[3] * s.sig[i] + cp[6 + i];
+    s.dJdP[3] = -cp[1] * s.etad + cp[4] * s.etad + cp[5] * s.eta + cp[9];
+  } else {
+    s.dJdP = {};
   }
   s.J = J;
-  for (std::size_t i = 0; i < 3; ++i)
-    s.dJdP[i] = -cp[0] * s.sigdd[i] + cp[2] * s.sigd[i] + cp[3] * s.sig[i] + cp[6 + i];
-  s.dJdP[3] = -cp[1] * s.etad + cp[4] * s.etad + cp[5] * s.eta + cp[9];
+
+  // A pair without adaptation (every G zero) and no deviation left holds P = P0 limited by its
+  // bounds, formed once by set_params() with the very operations below.
+  if (held_[c] && s.d[0] == 0 && s.d[1] == 0 && s.d[2] == 0 && s.d[3] == 0) {
+    s.P = held_P_[c];
+    s.d = held_d_[c];
+    out_.P[c] = held_P_[c];
+    out_.J[c] = J;
+    return;
+  }
 
   // Steepest descent (4) on the deviation from the reference, then the limiting blocks.
   // With G_i = 0 the deviation returns to zero through the eq. (5) limiter at the rate declared
   // for P_i0: a set switched live to G = 0 becomes the classical filter again, and one that
   // starts at G = 0 holds P_i = P_i0 bit for bit (nothing is added to a zero deviation).
-  const double lo[4] = {0, k.band_lo * k.P0[1], k.band_lo * k.P0[2], 0};
-  const double hi[4] = {k.P0[0], k.band_hi * k.P0[1], k.band_hi * k.P0[2], k.P0[3]};
+  const auto [lo, hi] = bounds(k);
   for (std::size_t i = 0; i < 4; ++i) {
     if (k.G[i] != 0) {
       s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
     } else if (s.d[i] != 0) {
       rate_limit_step(s.d[i], 0.0, return_rate_[c][i], dt);  // (5)
     }
-    s.P[i] = std::clamp(k.P0[i] + s.d[i], lo[i], hi[i]);
-    s.d[i] = s.P[i] - k.P0[i];
+    const double P = std::clamp(k.P0[i] + s.d[i], lo[i], hi[i]);
+    s.P[i] = P;
+    s.d[i] = P - k.P0[i];
+    out_.P[c][i] = P;  // element by element: a copy of the array would wait on these stores
   }
-  out_.P[c] = s.P;
   out_.J[c] = J;
 }
 
@@ -216,9 +282,11 @@ void WashoutFilter::form_outputs(double dt) {
   const Vec3 w = body_rates_from_euler_rates(trig_, out_.beta_dot);
   out_.w_S_dot = (w - out_.w_S) / dt;  // backward difference: the filter has no beta_ddot
   out_.w_S = w;
-  // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6).
-  out_.f_p = rotation_is(trig_).transpose() * (out_.S_ddot - Vec3(0, 0, kGravity)) +
-             out_.w_S_dot.cross(r_p_) + w.cross(w.cross(r_p_));
+  // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6). The vector is
+  // formed from the channel states, not read back from out_ just written element by element.
+  const Vec3 a_g(ch_[kX].Sdd, ch_[kY].Sdd, ch_[kZ].Sdd - kGravity);
+  out_.f_p =
+      RotationIS(trig_).transpose_times(a_g) + out_.w_S_dot.cross(r_p_) + w.cross(w.cross(r_p_));
 }
 
 }  // namespace motioncue::washout

@@ -203,6 +203,36 @@ TEST(Adaptive, ASwitchToZeroSlopesReturnsPToItsReferenceAtTheDeclaredRate) {
   EXPECT_GE(k * kDt, need - 2 * kDt);
 }
 
+// What a classical set skips: a pair of zero weights computes no cost and a pair of zero slopes
+// holds P0 without the descent, but the sensitivities are integrated always. So a live switch
+// from CW to an adaptive set adapts from the same sensitivities, and to the same P, bit for bit,
+// as a filter that computed the cost and gradient of every pass before the switch.
+TEST(Adaptive, ASwitchFromTheClassicalSetAdaptsFromExactSensitivities) {
+  const WashoutParams cw = load("CW"), aw = load("AW4G");
+  WashoutParams weighted_cw = cw;  // CW (G = 0), but every cost term of AW4G computed
+  for (std::size_t c = 0; c < kNumPairs; ++c) weighted_cw.ch[c].W = aw.ch[c].W;
+  WashoutFilter skipping(cw), computing(weighted_cw);
+  for (int k = 0; k < 4 * 500; ++k) {
+    skipping.step(rich_input(k * kDt), kDt);
+    computing.step(rich_input(k * kDt), kDt);
+  }
+  const ChannelState& x = skipping.channel(Pair::kSurgePitch);
+  ASSERT_NE(x.sig[0], 0.0) << "the sensitivities should have moved";
+  EXPECT_EQ(x.sig, computing.channel(Pair::kSurgePitch).sig);
+  EXPECT_EQ(x.sigd, computing.channel(Pair::kSurgePitch).sigd);
+  EXPECT_EQ(x.J, 0.0);  // nothing weighted in CW
+  skipping.set_params(aw);
+  computing.set_params(aw);
+  for (int k = 4 * 500; k < 10 * 500; ++k) {
+    skipping.step(rich_input(k * kDt), kDt);
+    computing.step(rich_input(k * kDt), kDt);
+    ASSERT_EQ(skipping.output().P, computing.output().P) << k;
+    ASSERT_EQ(skipping.output().f_p, computing.output().f_p) << k;
+    ASSERT_EQ(skipping.output().J, computing.output().J) << k;
+  }
+  EXPECT_LT(skipping.output().P[1][0], aw.ch[1].P0[0] - 0.01) << "it should have adapted";
+}
+
 // Only a set that validate() refuses can drive the state non-finite (here, for one pass, an
 // unlimited input scaled by 1e300: inf - inf in the gradient). The filter then resets to neutral
 // and counts it: no NaN stays in its state, and it works again at once.

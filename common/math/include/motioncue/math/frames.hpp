@@ -39,6 +39,33 @@ inline Mat3 rotation_is(const EulerTrig& t) {
   return m;
 }
 
+// The nine elements of L_IS, each formed as in rotation_is(), for the written-out products
+// below: no 3x3 matrix is built and no Eigen product loop is called in the hot paths.
+struct RotationIS {
+  double m00, m01, m02, m10, m11, m12, m20, m21, m22;
+  explicit RotationIS(const EulerTrig& t)
+      : m00(t.cth * t.cpsi),
+        m01(t.sphi * t.sth * t.cpsi - t.cphi * t.spsi),
+        m02(t.cphi * t.sth * t.cpsi + t.sphi * t.spsi),
+        m10(t.cth * t.spsi),
+        m11(t.sphi * t.sth * t.spsi + t.cphi * t.cpsi),
+        m12(t.cphi * t.sth * t.spsi - t.sphi * t.cpsi),
+        m20(-t.sth),
+        m21(t.sphi * t.cth),
+        m22(t.cphi * t.cth) {}
+  // L_IS v and L_IS^T v, summed as Eigen 3.4 sums rotation_is(t) * v with SSE2 (so results
+  // stay bit for bit): rows 0 and 1 of the product as one packet, (a0 + a1) + a2; row 2 by a
+  // scalar reduction, a0 + (a1 + a2); the transposed product (a0 + a1) + a2 in every row.
+  Vec3 operator*(const Vec3& v) const {
+    return {m00 * v[0] + m01 * v[1] + m02 * v[2], m10 * v[0] + m11 * v[1] + m12 * v[2],
+            m20 * v[0] + (m21 * v[1] + m22 * v[2])};
+  }
+  Vec3 transpose_times(const Vec3& v) const {
+    return {m00 * v[0] + m10 * v[1] + m20 * v[2], m01 * v[0] + m11 * v[1] + m21 * v[2],
+            m02 * v[0] + m12 * v[1] + m22 * v[2]};
+  }
+};
+
 // T_S: body rates to Euler-angle rates; its first row is eq. (1b).
 inline Vec3 euler_rates_from_body_rates(const EulerTrig& t, const Vec3& w) {
   const double tth = t.sth / t.cth;

@@ -4,13 +4,21 @@
 // equal segments over -2 <= e <= 2 interpolating e^4/8 at their end points, the end segments'
 // slopes continued outside. Its slope is constant on each segment (the source of the ringing
 // the paper reports); at a knot the segment on its right is used.
+//
+// The filter takes value and slope together (cost_term<N>): one segment lookup, one e^3.
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include "motioncue/washout/params.hpp"
 
 namespace motioncue::washout {
+
+struct CostTerm {
+  double value;  // c(e)
+  double slope;  // c'(e)
+};
 
 class PiecewiseLinearCost {
  public:
@@ -18,45 +26,83 @@ class PiecewiseLinearCost {
   static constexpr double kLo = -2.0, kHi = 2.0;
   static constexpr double kWidth = (kHi - kLo) / kSegments;
 
+  // The table is a compile-time constant (kPiecewiseLinearCost): no guard, no call to reach it.
+  constexpr PiecewiseLinearCost() {
+    for (int j = 0; j < kSegments; ++j) {
+      const auto u = static_cast<std::size_t>(j);
+      start_[u] = kLo + j * kWidth;
+      start_value_[u] = knot_value(start_[u]);
+      slopes_[u] = (knot_value(kLo + (j + 1) * kWidth) - start_value_[u]) / kWidth;
+    }
+  }
   static const PiecewiseLinearCost& instance();
-  double value(double e) const;
-  double slope(double e) const { return slopes_[segment(e)]; }
-  static double knot_value(double e) { return e * e * e * e / 8.0; }
+
+  CostTerm term(double e) const {
+    const auto j = static_cast<std::size_t>(segment(e));
+    return {start_value_[j] + slopes_[j] * (e - start_[j]), slopes_[j]};
+  }
+  double value(double e) const { return term(e).value; }
+  double slope(double e) const { return slopes_[static_cast<std::size_t>(segment(e))]; }
+  static constexpr double knot_value(double e) { return e * e * e * e / 8.0; }
+
+  // floor((e - kLo) / kWidth), within [0, kSegments - 1]. A product by the reciprocal differs
+  // from that quotient by a few ulps, so only within 1e-9 of a knot can their floors differ:
+  // there the division decides, as it does for the table.
+  static int segment(double e) {
+    if (!(e >= kLo)) return 0;             // also NaN: the caller's state is already invalid
+    if (!(e < kHi)) return kSegments - 1;  // before the cast: a huge e is no int
+    const double q = (e - kLo) * (1.0 / kWidth);
+    auto j = static_cast<int>(q);  // q >= 0: truncation is the floor
+    if (q - j < 1e-9 || (j + 1) - q < 1e-9) j = static_cast<int>(std::floor((e - kLo) / kWidth));
+    return j >= kSegments ? kSegments - 1 : j;
+  }
 
  private:
-  PiecewiseLinearCost();
-  static int segment(double e);
-  std::array<double, kSegments> slopes_{};
+  std::array<double, kSegments> start_{}, start_value_{}, slopes_{};
 };
 
-inline double cost_value(CostOrder order, double e) {
-  switch (order) {
-    case CostOrder::kTwo:
-      return e * e / 2.0;
-    case CostOrder::kFour:
-      return e * e * e * e / 8.0;
-    case CostOrder::kSix: {
-      const double e2 = e * e;
-      return e2 * e2 * e2 / 32.0;
-    }
-    case CostOrder::kPiecewiseLinear:
-      return PiecewiseLinearCost::instance().value(e);
-  }
-  return 0.0;
+inline constexpr PiecewiseLinearCost kPiecewiseLinearCost{};
+
+inline const PiecewiseLinearCost& PiecewiseLinearCost::instance() {
+  return kPiecewiseLinearCost;
 }
 
-inline double cost_slope(CostOrder order, double e) {
+// Value and slope of one term; each operation as the plain formulas order it, so the results
+// are those of cost_value and cost_slope bit for bit.
+template <CostOrder N>
+inline CostTerm cost_term(double e) {
+  if constexpr (N == CostOrder::kTwo) {
+    return {e * e / 2.0, e};  // slope 2 e / 2
+  } else if constexpr (N == CostOrder::kFour) {
+    const double e3 = e * e * e;
+    return {e3 * e / 8.0, e3 / 2.0};  // slope 4 e^3 / 8
+  } else if constexpr (N == CostOrder::kSix) {
+    const double e2 = e * e;
+    return {e2 * e2 * e2 / 32.0, 6.0 * e * e * e * e * e / 32.0};
+  } else {
+    return kPiecewiseLinearCost.term(e);
+  }
+}
+
+inline CostTerm cost_term(CostOrder order, double e) {
   switch (order) {
     case CostOrder::kTwo:
-      return e;  // 2 e / 2
+      return cost_term<CostOrder::kTwo>(e);
     case CostOrder::kFour:
-      return e * e * e / 2.0;  // 4 e^3 / 8
+      return cost_term<CostOrder::kFour>(e);
     case CostOrder::kSix:
-      return 6.0 * e * e * e * e * e / 32.0;
+      return cost_term<CostOrder::kSix>(e);
     case CostOrder::kPiecewiseLinear:
-      return PiecewiseLinearCost::instance().slope(e);
+      return cost_term<CostOrder::kPiecewiseLinear>(e);
   }
-  return 0.0;
+  return {0.0, 0.0};
+}
+
+inline double cost_value(CostOrder order, double e) {
+  return cost_term(order, e).value;
+}
+inline double cost_slope(CostOrder order, double e) {
+  return cost_term(order, e).slope;
 }
 
 }  // namespace motioncue::washout

@@ -5,7 +5,8 @@
 // form the outputs including the specific force at the pilot's head.
 //
 // Cost: O(1), no allocation; three sin/cos pairs per pass (the attitude's, shared by the
-// outputs of one pass and the frame transformation of the next). set_params() is a plain copy.
+// outputs of one pass and the frame transformation of the next). set_params() is a copy and a
+// scan of the weights.
 #pragma once
 
 #include <array>
@@ -79,8 +80,12 @@ class WashoutFilter {
   void reset();
 
  private:
-  void step_channel(std::size_t c, const Vec3& f1, double dt);
-  void adapt(std::size_t c, double dt);
+  template <std::size_t c>
+  void step_channel(const Vec3& f1, double dt);
+  template <CostOrder N, std::size_t c>
+  void adapt(double dt);
+  template <CostOrder N>
+  void adapt_pairs(double dt);
   void form_outputs(double dt);
   bool state_finite() const;
 
@@ -92,6 +97,10 @@ class WashoutFilter {
   std::uint64_t rejected_ = 0;
   std::uint64_t resets_ = 0;
   std::array<std::array<double, 4>, kNumPairs> return_rate_{};  // of P - P0 when G = 0, SI/s
+  // Formed by set_params(): a pair has a cost weight W != 0; a pair has every G zero, and the
+  // P and P - P0 it then holds once no deviation is left.
+  std::array<bool, kNumPairs> weighted_{}, held_{};
+  std::array<std::array<double, 4>, kNumPairs> held_P_{}, held_d_{};
 };
 
 }  // namespace motioncue::washout
