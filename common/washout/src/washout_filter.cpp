@@ -30,6 +30,17 @@ double accel_limited_step(double& x, double v, double y, double yd, double r, do
   return v_new;
 }
 
+// f(0), f(1), ... f(N - 1) with each index a compile-time constant: the short loops of a pass
+// unrolled, so a term's weight test is one branch and its values stay in registers.
+template <typename F, std::size_t... I>
+inline void unrolled(F&& f, std::index_sequence<I...>) {
+  (f(std::integral_constant<std::size_t, I>{}), ...);
+}
+template <std::size_t N, typename F>
+inline void unrolled(F&& f) {
+  unrolled(std::forward<F>(f), std::make_index_sequence<N>{});
+}
+
 // Bounds of P1..P4 (ALGORITHM.md, one pass): gains within [0, reference], P2 and P3 within
 // their band around their references.
 std::pair<std::array<double, 4>, std::array<double, 4>> bounds(const ChannelParams& k) {
@@ -172,11 +183,11 @@ void WashoutFilter::step_channel(const Vec3& f1, double dt) {
   s.Sdd = P[0] * u - P[1] * s.S - P[2] * s.Sd;  // (2a)
   s.Sd += dt * s.Sdd;                           // ABC: rate first,
   s.S += dt * s.Sd;                             // then position with the new rate
-  for (std::size_t i = 0; i < 3; ++i) {
+  unrolled<3>([&](auto i) {
     s.sigdd[i] = forcing[i] - P[1] * s.sig[i] - P[2] * s.sigd[i];
     s.sigd[i] += dt * s.sigdd[i];
     s.sig[i] += dt * s.sigd[i];
-  }
+  });
 
   // Rotational high-pass (2c); second order for yaw through K4 (zero for roll and pitch).
   const double bcd = out_.beta_c_dot[r];
@@ -221,7 +232,7 @@ void WashoutFilter::adapt(double dt) {
     e[3] = s.S;
     e[4] = out_.beta_dot[r];
     e[5] = out_.beta[r];
-    for (std::size_t i = 0; i < 4; ++i) e[6 + i] = s.P[i] - k.P0[i];
+    unrolled<4>([&](auto i) { e[6 + i] = s.P[i] - k.P0[i]; });
 
     // A term of zero weight adds +0 to J and a zero to each slope sum, which leaves every sum as
     // it was (but for the sign of an all-zero gradient, and a step of G times a zero moves no d):
@@ -229,14 +240,15 @@ void WashoutFilter::adapt(double dt) {
     // integrates the sensitivities whatever the weights: a live switch to G != 0 adapts from
     // exact ones (tests/unit/washout/test_gradient.cpp).
     std::array<double, 10> cp{};  // W_k c'(e_k)
-    for (std::size_t i = 0; i < 10; ++i) {
-      if (k.W[i] == 0) continue;
+    unrolled<10>([&](auto i) {
+      if (k.W[i] == 0) return;
       const CostTerm t = cost_term<N>(e[i]);
       J += k.W[i] * t.value;  // (3)
       cp[i] = k.W[i] * t.slope;
-    }
-    for (std::size_t i = 0; i < 3; ++i)
+    });
+    unrolled<3>([&](auto i) {
       s.dJdP[i] = -cp[0] * s.sigdd[i] + cp[2] * s.sigd[i] + cp[3] * s.sig[i] + cp[6 + i];
+    });
     s.dJdP[3] = -cp[1] * s.etad + cp[4] * s.etad + cp[5] * s.eta + cp[9];
   } else {
     s.dJdP = {};
@@ -258,7 +270,7 @@ void WashoutFilter::adapt(double dt) {
   // for P_i0: a set switched live to G = 0 becomes the classical filter again, and one that
   // starts at G = 0 holds P_i = P_i0 bit for bit (nothing is added to a zero deviation).
   const auto [lo, hi] = bounds(k);
-  for (std::size_t i = 0; i < 4; ++i) {
+  unrolled<4>([&](auto i) {
     if (k.G[i] != 0) {
       s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
     } else if (s.d[i] != 0) {
@@ -268,7 +280,7 @@ void WashoutFilter::adapt(double dt) {
     s.P[i] = P;
     s.d[i] = P - k.P0[i];
     out_.P[c][i] = P;  // element by element: a copy of the array would wait on these stores
-  }
+  });
   out_.J[c] = J;
 }
 

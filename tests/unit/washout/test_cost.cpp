@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "motioncue/washout/cost.hpp"
@@ -36,6 +37,28 @@ TEST(Cost, PiecewiseLinearInterpolatesTheQuarticAtItsHundredKnots) {
   EXPECT_NEAR(pl.value((a + b) / 2), (pl.value(a) + pl.value(b)) / 2, 1e-12);
   // It lies above the quartic between knots (a chord of a convex curve).
   EXPECT_GT(pl.value(1.01), std::pow(1.01, 4) / 8);
+}
+
+// The segment lookup multiplies by the reciprocal of the width and falls back to the division
+// near a knot: it must give floor((e - lo) / width) everywhere, at and beside every knot too.
+TEST(Cost, PiecewiseLinearSegmentIsTheFloorOfTheQuotient) {
+  using PL = PiecewiseLinearCost;
+  const auto reference = [](double e) {
+    if (!(e >= PL::kLo)) return 0;
+    if (!(e < PL::kHi)) return PL::kSegments - 1;
+    return std::min(static_cast<int>(std::floor((e - PL::kLo) / PL::kWidth)), PL::kSegments - 1);
+  };
+  for (int j = 0; j <= PL::kSegments; ++j) {
+    const double knot = PL::kLo + j * PL::kWidth;
+    double e = knot;
+    for (int n = 0; n < 8; ++n) e = std::nextafter(e, -10.0);
+    for (int n = 0; n < 16; ++n, e = std::nextafter(e, 10.0))
+      EXPECT_EQ(PL::segment(e), reference(e)) << std::hexfloat << e;
+  }
+  for (int n = 0; n <= 400000; ++n) {
+    const double e = -2.1 + 4.2 * n / 400000;
+    ASSERT_EQ(PL::segment(e), reference(e)) << std::hexfloat << e;
+  }
 }
 
 TEST(Cost, PiecewiseLinearKeepsItsEndSlopesOutside) {

@@ -29,20 +29,20 @@ class PiecewiseLinearCost {
   // The table is a compile-time constant (kPiecewiseLinearCost): no guard, no call to reach it.
   constexpr PiecewiseLinearCost() {
     for (int j = 0; j < kSegments; ++j) {
-      const auto u = static_cast<std::size_t>(j);
-      start_[u] = kLo + j * kWidth;
-      start_value_[u] = knot_value(start_[u]);
-      slopes_[u] = (knot_value(kLo + (j + 1) * kWidth) - start_value_[u]) / kWidth;
+      Segment& g = segments_[static_cast<std::size_t>(j)];
+      g.start = kLo + j * kWidth;
+      g.start_value = knot_value(g.start);
+      g.slope = (knot_value(kLo + (j + 1) * kWidth) - g.start_value) / kWidth;
     }
   }
   static const PiecewiseLinearCost& instance();
 
   CostTerm term(double e) const {
-    const auto j = static_cast<std::size_t>(segment(e));
-    return {start_value_[j] + slopes_[j] * (e - start_[j]), slopes_[j]};
+    const Segment& g = segments_[static_cast<std::size_t>(segment(e))];
+    return {g.start_value + g.slope * (e - g.start), g.slope};
   }
   double value(double e) const { return term(e).value; }
-  double slope(double e) const { return slopes_[static_cast<std::size_t>(segment(e))]; }
+  double slope(double e) const { return segments_[static_cast<std::size_t>(segment(e))].slope; }
   static constexpr double knot_value(double e) { return e * e * e * e / 8.0; }
 
   // floor((e - kLo) / kWidth), within [0, kSegments - 1]. A product by the reciprocal differs
@@ -52,13 +52,18 @@ class PiecewiseLinearCost {
     if (!(e >= kLo)) return 0;             // also NaN: the caller's state is already invalid
     if (!(e < kHi)) return kSegments - 1;  // before the cast: a huge e is no int
     const double q = (e - kLo) * (1.0 / kWidth);
-    auto j = static_cast<int>(q);  // q >= 0: truncation is the floor
-    if (q - j < 1e-9 || (j + 1) - q < 1e-9) j = static_cast<int>(std::floor((e - kLo) / kWidth));
-    return j >= kSegments ? kSegments - 1 : j;
+    const auto j = static_cast<int>(q);  // q >= 0: truncation is the floor
+    const double f = q - j;
+    if (f >= 1e-9 && f <= 1 - 1e-9) return j;  // so j <= 99: a q of 100 has f = 0
+    const auto exact = static_cast<int>(std::floor((e - kLo) / kWidth));
+    return exact >= kSegments ? kSegments - 1 : exact;
   }
 
  private:
-  std::array<double, kSegments> start_{}, start_value_{}, slopes_{};
+  struct Segment {
+    double start = 0, start_value = 0, slope = 0;  // e at its left knot, c there, slope
+  };
+  std::array<Segment, kSegments> segments_{};
 };
 
 inline constexpr PiecewiseLinearCost kPiecewiseLinearCost{};
