@@ -64,9 +64,11 @@ WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head
 }
 
 void WashoutFilter::reset() {
+  settled_ = {};
   ch_ = {};
   out_ = WashoutOutput{};
   trig_ = EulerTrig(out_.beta);
+  rot_ = RotationIS(trig_);
   for (std::size_t c = 0; c < kNumPairs; ++c) {
     ch_[c].P = params_.ch[c].P0;
     out_.P[c] = ch_[c].P;
@@ -78,13 +80,20 @@ void WashoutFilter::set_params(const WashoutParams& params) {
   const auto nonzero = [](double v) { return v != 0; };
   for (std::size_t c = 0; c < kNumPairs; ++c) {
     const ChannelParams& k = params_.ch[c];
-    weighted_[c] = std::any_of(k.W.begin(), k.W.end(), nonzero);
-    held_[c] = std::none_of(k.G.begin(), k.G.end(), nonzero);
+    weights_[c] = 0;
+    for (std::size_t i = 0; i < 10; ++i)
+      if (nonzero(k.W[i])) weights_[c] |= static_cast<std::uint16_t>(1u << i);
+    slopes_[c] = 0;
+    for (std::size_t i = 0; i < 4; ++i)
+      if (nonzero(k.G[i])) slopes_[c] |= static_cast<std::uint8_t>(1u << i);
     const auto [lo, hi] = bounds(k);
     for (std::size_t i = 0; i < 4; ++i) {
       held_P_[c][i] = std::clamp(k.P0[i] + 0.0, lo[i], hi[i]);  // as adapt() with d = +0
       held_d_[c][i] = held_P_[c][i] - k.P0[i];
     }
+    const auto& hd = held_d_[c];
+    still_[c] = weights_[c] == 0 && slopes_[c] == 0 && std::none_of(hd.begin(), hd.end(), nonzero);
+    settled_[c] = false;
   }
 }
 
@@ -105,19 +114,17 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
   // 1. Scale and limit the increment over level flight, not the whole vector, so no
   //    (1 - K) g stands in the heave channel.
   Vec3 f1, w1;
-  for (std::size_t a = 0; a < 3; ++a) {
+  unrolled<3>([&](auto a) {
     const ChannelParams& tp = params_.ch[a];
-    const double rest = a == kZ ? -kGravity : 0.0;
+    constexpr double rest = a == kZ ? -kGravity : 0.0;
     f1[a] = rest + clamp_abs(tp.K_t * (in.f_AA[a] - rest), tp.f_limit);
-  }
-  for (std::size_t c = 0; c < kNumPairs; ++c) {
-    const std::size_t r = kRotationAxisOfPair[c];
-    w1[r] = clamp_abs(params_.ch[c].K_r * in.w_AA[r], params_.ch[c].w_limit);
-  }
+    constexpr std::size_t r = kRotationAxisOfPair[a];  // pair a's rotation
+    w1[r] = clamp_abs(tp.K_r * in.w_AA[r], tp.w_limit);
+  });
 
   // 2. To the inertial frame with the attitude of the previous pass: a_c = L_IS f_1 + g_I
   //    (1a generalised), beta_c_dot = T_S omega_1 (1b generalised).
-  out_.a_c = RotationIS(trig_) * f1 + Vec3(0, 0, kGravity);
+  out_.a_c = rot_ * f1 + Vec3(0, 0, kGravity);
   out_.beta_c_dot = euler_rates_from_body_rates(trig_, w1);
 
   // 3-5. Channel pairs, then adaptation with the states of this pass (a pair's adaptation
@@ -218,12 +225,13 @@ void WashoutFilter::step_channel(const Vec3& f1, double dt) {
 
 template <CostOrder N, std::size_t c>
 void WashoutFilter::adapt(double dt) {
+  if (settled_[c]) return;  // a classical pair: P, J and the gradient are what they were
   const ChannelParams& k = params_.ch[c];
   ChannelState& s = ch_[c];
   constexpr std::size_t r = kRotationAxisOfPair[c];
 
   double J = 0;
-  if (weighted_[c]) {
+  if (weights_[c] != 0) {
     // Errors of the pair from the states of this pass (ALGORITHM.md step 4).
     std::array<double, 10> e;
     e[0] = out_.a_c[c] - s.Sdd;                    // a_ref - S_ddot
@@ -241,7 +249,7 @@ void WashoutFilter::adapt(double dt) {
     // exact ones (tests/unit/washout/test_gradient.cpp).
     std::array<double, 10> cp{};  // W_k c'(e_k)
     unrolled<10>([&](auto i) {
-      if (k.W[i] == 0) return;
+      if (!(weights_[c] & (1u << i))) return;
       const CostTerm t = cost_term<N>(e[i]);
       J += k.W[i] * t.value;  // (3)
       cp[i] = k.W[i] * t.slope;
@@ -257,11 +265,12 @@ void WashoutFilter::adapt(double dt) {
 
   // A pair without adaptation (every G zero) and no deviation left holds P = P0 limited by its
   // bounds, formed once by set_params() with the very operations below.
-  if (held_[c] && s.d[0] == 0 && s.d[1] == 0 && s.d[2] == 0 && s.d[3] == 0) {
+  if (slopes_[c] == 0 && s.d[0] == 0 && s.d[1] == 0 && s.d[2] == 0 && s.d[3] == 0) {
     s.P = held_P_[c];
     s.d = held_d_[c];
     out_.P[c] = held_P_[c];
     out_.J[c] = J;
+    settled_[c] = still_[c];  // then the next passes would write the same values again
     return;
   }
 
@@ -271,7 +280,7 @@ void WashoutFilter::adapt(double dt) {
   // starts at G = 0 holds P_i = P_i0 bit for bit (nothing is added to a zero deviation).
   const auto [lo, hi] = bounds(k);
   unrolled<4>([&](auto i) {
-    if (k.G[i] != 0) {
+    if (slopes_[c] & (1u << i)) {
       s.d[i] -= dt * k.G[i] * s.dJdP[i];  // (4)
     } else if (s.d[i] != 0) {
       rate_limit_step(s.d[i], 0.0, return_rate_[c][i], dt);  // (5)
@@ -291,14 +300,21 @@ void WashoutFilter::form_outputs(double dt) {
     out_.S_ddot[c] = ch_[c].Sdd;
   }
   trig_ = EulerTrig(out_.beta);
+  rot_ = RotationIS(trig_);
   const Vec3 w = body_rates_from_euler_rates(trig_, out_.beta_dot);
-  out_.w_S_dot = (w - out_.w_S) / dt;  // backward difference: the filter has no beta_ddot
+  const Vec3 wd = (w - out_.w_S) / dt;  // backward difference: the filter has no beta_ddot
+  out_.w_S_dot = wd;
   out_.w_S = w;
-  // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6). The vector is
-  // formed from the channel states, not read back from out_ just written element by element.
-  const Vec3 a_g(ch_[kX].Sdd, ch_[kY].Sdd, ch_[kZ].Sdd - kGravity);
-  out_.f_p =
-      RotationIS(trig_).transpose_times(a_g) + out_.w_S_dot.cross(r_p_) + w.cross(w.cross(r_p_));
+  // Specific force at the pilot's head, simulator axes (ALGORITHM.md step 6):
+  // f_p = L_IS^T (S_ddot - g) + w_dot x r_p + w x (w x r_p), written out element by element in
+  // the order of the vector expression, from the channel states rather than read back from out_.
+  const Vec3 a = rot_.transpose_times(Vec3(ch_[kX].Sdd, ch_[kY].Sdd, ch_[kZ].Sdd - kGravity));
+  const Vec3& r = r_p_;
+  const double wr0 = w[1] * r[2] - w[2] * r[1], wr1 = w[2] * r[0] - w[0] * r[2],
+               wr2 = w[0] * r[1] - w[1] * r[0];  // w x r_p
+  out_.f_p = Vec3(a[0] + (wd[1] * r[2] - wd[2] * r[1]) + (w[1] * wr2 - w[2] * wr1),
+                  a[1] + (wd[2] * r[0] - wd[0] * r[2]) + (w[2] * wr0 - w[0] * wr2),
+                  a[2] + (wd[0] * r[1] - wd[1] * r[0]) + (w[0] * wr1 - w[1] * wr0));
 }
 
 }  // namespace motioncue::washout

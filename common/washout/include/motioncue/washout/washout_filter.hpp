@@ -94,13 +94,18 @@ class WashoutFilter {
   std::array<ChannelState, kNumPairs> ch_{};
   WashoutOutput out_;
   EulerTrig trig_{Vec3::Zero()};  // of out_.beta: formed at the end of a pass, used by the next
+  RotationIS rot_{trig_};         // L_IS of trig_, shared the same way
   std::uint64_t rejected_ = 0;
   std::uint64_t resets_ = 0;
   std::array<std::array<double, 4>, kNumPairs> return_rate_{};  // of P - P0 when G = 0, SI/s
-  // Formed by set_params(): a pair has a cost weight W != 0; a pair has every G zero, and the
-  // P and P - P0 it then holds once no deviation is left.
-  std::array<bool, kNumPairs> weighted_{}, held_{};
+  // Formed by set_params(): per pair, bit i set where W_i != 0 and where G_(i+1) != 0; the P
+  // and P - P0 a pair of zero slopes holds once no deviation is left.
+  std::array<std::uint16_t, kNumPairs> weights_{};
+  std::array<std::uint8_t, kNumPairs> slopes_{};
   std::array<std::array<double, 4>, kNumPairs> held_P_{}, held_d_{};
+  // A pair of zero weights and slopes whose held P is P0 itself (still_) has nothing to adapt
+  // once it holds it (settled_, from its first pass after set_params() or reset()).
+  std::array<bool, kNumPairs> still_{}, settled_{};
 };
 
 }  // namespace motioncue::washout
