@@ -1,8 +1,12 @@
-// The whole offline runner, CSV in and out: parse, wash out, write, per step.
+// The offline runner with CSV in and out, and its parts: parsing and formatting.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
@@ -13,12 +17,31 @@ using namespace motioncue;
 
 namespace {
 
-void offline_runner(benchmark::State& state) {
-  const std::string dir = "/tmp/motioncue_bench_" + std::to_string(::getpid());
-  const std::string in = dir + "_in.csv", out = dir + "_out.csv";
-  const auto track = offline::make_scenario("uncoordinated-roll", 5000);  // 100,001 rows
-  {
-    offline::CsvWriter w(in);
+// The numbers of a CSV file's rows after its header.
+std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(f, line)) {
+    std::vector<double> r;
+    for (const char* p = line.data(); p < line.data() + line.size();) {
+      double v = 0;
+      const auto res = std::from_chars(p, line.data() + line.size(), v);
+      r.push_back(v);
+      p = res.ptr + 1;
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// A 100,001-row track (200 s at 500 Hz) written once to a file named after this process.
+struct TrackFile {
+  std::string path = "/tmp/motioncue_bench_" + std::to_string(::getpid()) + "_in.csv";
+  offline::Track track = offline::make_scenario("uncoordinated-roll", 5000);
+  TrackFile() {
+    offline::CsvWriter w(path);
     w.header({"t", "fx", "fy", "fz", "p", "q", "r"});
     for (const auto& s : track.samples) {
       w.value(s.t);
@@ -28,17 +51,60 @@ void offline_runner(benchmark::State& state) {
     }
     w.close();
   }
+  ~TrackFile() { std::remove(path.c_str()); }
+};
+
+const TrackFile& track_file() {
+  static const TrackFile f;
+  return f;
+}
+
+// The whole offline runner, CSV in and out: read and parse, wash out (AW4G), format, write.
+void offline_runner(benchmark::State& state) {
+  const TrackFile& in = track_file();
+  const std::string out = "/tmp/motioncue_bench_" + std::to_string(::getpid()) + "_out.csv";
   const auto params =
       config::load_param_set(std::string(MOTIONCUE_CONFIG_DIR) + "/washout/AW4G.yaml").params;
   for (auto _ : state) {
-    const auto t = offline::read_track_csv(in);
+    const auto t = offline::read_track_csv(in.path);
     benchmark::DoNotOptimize(offline::run_offline(t, params, out));
   }
-  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * track.samples.size()));
-  std::remove(in.c_str());
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * in.track.samples.size()));
+  std::remove(out.c_str());
+}
+
+// Its parts. Reading and parsing the input alone (7 numbers a row).
+void offline_parse(benchmark::State& state) {
+  const TrackFile& in = track_file();
+  for (auto _ : state) benchmark::DoNotOptimize(offline::read_track_csv(in.path));
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * in.track.samples.size()));
+}
+
+// Formatting and writing the output alone: the runner's 31 numbers a row, of AW4G on the track.
+void offline_format(benchmark::State& state) {
+  const TrackFile& in = track_file();
+  const std::string out = "/tmp/motioncue_bench_" + std::to_string(::getpid()) + "_fmt.csv";
+  const auto params =
+      config::load_param_set(std::string(MOTIONCUE_CONFIG_DIR) + "/washout/AW4G.yaml").params;
+  std::vector<double> rows;
+  offline::run_offline(in.track, params, out);
+  for (const auto& r : read_csv_rows(out)) rows.insert(rows.end(), r.begin(), r.end());
+  const std::size_t columns = offline::output_columns(false).size();
+  for (auto _ : state) {
+    offline::CsvWriter w(out);
+    w.header(offline::output_columns(false));
+    for (std::size_t k = 0; k < rows.size(); k += columns) {
+      for (std::size_t i = 0; i < columns; ++i) w.value(rows[k + i]);
+      w.end_row();
+    }
+    w.close();
+  }
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * in.track.samples.size()));
   std::remove(out.c_str());
 }
 
 }  // namespace
 
 BENCHMARK(offline_runner)->Unit(benchmark::kMillisecond);
+BENCHMARK(offline_parse)->Unit(benchmark::kMillisecond);
+BENCHMARK(offline_format)->Unit(benchmark::kMillisecond);

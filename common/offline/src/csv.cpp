@@ -2,6 +2,7 @@
 
 #include "motioncue/files/read_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -18,8 +19,9 @@ namespace {
   throw std::runtime_error(source + ":" + std::to_string(line) + ": " + what);
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> out;
+// The fields of a line, trimmed, into `out` (its capacity kept from line to line).
+void split(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
@@ -32,7 +34,6 @@ std::vector<std::string_view> split(std::string_view line) {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  return out;
 }
 
 enum Column { kT, kFx, kFy, kFz, kP, kQ, kR, kOnGround, kTouchdown, kTurbulence };
@@ -47,6 +48,7 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
   std::size_t line_no = 0, pos = 0;
   double first_dt = 0;
   std::vector<std::string_view> fields;
+  track.samples.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
@@ -56,7 +58,7 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty()) continue;
 
-    fields = split(line);
+    split(line, fields);
     if (columns.empty()) {
       for (std::size_t i = 0; i < 7; ++i)
         if (i >= fields.size() || fields[i] != kRequired[i])
@@ -145,7 +147,8 @@ Track read_track_csv(const std::string& path) {
   return parse_track_csv(files::read_regular_file(path, files::kMaxTrackBytes), path);
 }
 
-CsvWriter::CsvWriter(const std::string& path) : path_(path), buf_(1 << 20) {
+CsvWriter::CsvWriter(const std::string& path)
+    : path_(path), buf_(new char[kBufferSize]) {  // not zeroed: only written bytes are read
   file_ = std::fopen(path.c_str(), "wb");
   if (file_ == nullptr)
     throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
@@ -165,38 +168,48 @@ void CsvWriter::header(const std::vector<std::string>& columns) {
   for (const auto& c : columns) {
     if (!first_in_row_) buf_[used_++] = ',';
     first_in_row_ = false;
-    if (used_ + c.size() + 2 > buf_.size()) flush_buffer();
-    std::memcpy(buf_.data() + used_, c.data(), c.size());
+    if (used_ + c.size() + 2 > kBufferSize) flush_buffer();
+    std::memcpy(buf_.get() + used_, c.data(), c.size());
     used_ += c.size();
   }
   end_row();
 }
 
 void CsvWriter::value(double v) {
-  if (used_ + 40 > buf_.size()) flush_buffer();
+  if (used_ + 40 > kBufferSize) flush_buffer();
   if (!first_in_row_) buf_[used_++] = ',';
   first_in_row_ = false;
-  const auto res = std::to_chars(buf_.data() + used_, buf_.data() + buf_.size(), v);
-  used_ = static_cast<std::size_t>(res.ptr - buf_.data());
+  char* const at = buf_.get() + used_;
+  // Whole numbers below 1000 (the zeros and reference parameters of most rows) as integers:
+  // the very text the shortest form gives them, at a fraction of its cost. -0 is no integer.
+  if (std::abs(v) < 1000) {  // false for NaN; the cast below is then defined
+    const auto n = static_cast<int>(v);
+    if (static_cast<double>(n) == v && !(v == 0 && std::signbit(v))) {
+      used_ = static_cast<std::size_t>(std::to_chars(at, at + 8, n).ptr - buf_.get());
+      return;
+    }
+  }
+  const auto res = std::to_chars(at, buf_.get() + kBufferSize, v);
+  used_ = static_cast<std::size_t>(res.ptr - buf_.get());
 }
 
 void CsvWriter::value(unsigned v) {
-  if (used_ + 16 > buf_.size()) flush_buffer();
+  if (used_ + 16 > kBufferSize) flush_buffer();
   if (!first_in_row_) buf_[used_++] = ',';
   first_in_row_ = false;
-  const auto res = std::to_chars(buf_.data() + used_, buf_.data() + buf_.size(), v);
-  used_ = static_cast<std::size_t>(res.ptr - buf_.data());
+  const auto res = std::to_chars(buf_.get() + used_, buf_.get() + kBufferSize, v);
+  used_ = static_cast<std::size_t>(res.ptr - buf_.get());
 }
 
 void CsvWriter::end_row() {
-  if (used_ + 1 > buf_.size()) flush_buffer();
+  if (used_ + 1 > kBufferSize) flush_buffer();
   buf_[used_++] = '\n';
   first_in_row_ = true;
 }
 
 void CsvWriter::flush_buffer() {
   if (used_ > 0 && file_ != nullptr) {
-    if (std::fwrite(buf_.data(), 1, used_, file_) != used_)
+    if (std::fwrite(buf_.get(), 1, used_, file_) != used_)
       throw std::runtime_error(path_ + ": write failed");
   }
   used_ = 0;

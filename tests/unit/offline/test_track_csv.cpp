@@ -1,4 +1,15 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <vector>
 
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/track.hpp"
@@ -58,6 +69,59 @@ TEST(TrackCsv, ErrorsNameTheLine) {
             "in.csv:2: touchdown must be 0 or 1");
   EXPECT_EQ(error_of(kHeader + "0,0,0,-9.8,0,0,0\n"), "in.csv:2: at least two samples are needed");
   EXPECT_EQ(error_of(""), "in.csv:1: empty file: expected a header row");
+}
+
+// The writer's fast path for small whole numbers must give the very text of the shortest form
+// (std::to_chars), and every value must read back bit for bit: -0, the integer edges, fractions,
+// huge, tiny and random bit patterns.
+TEST(CsvWriter, WritesTheShortestFormOfEveryValue) {
+  std::vector<double> values{0.0,
+                             -0.0,
+                             999,
+                             -999,
+                             1000,
+                             -1000,
+                             999.5,
+                             1e300,
+                             5e-324,
+                             0.1,
+                             -2.5,
+                             16,
+                             8,
+                             1,
+                             100,
+                             1e5,
+                             std::numeric_limits<double>::max()};
+  for (int i = -1100; i <= 1100; ++i) values.push_back(i);
+  std::mt19937_64 rng(7);
+  while (values.size() < 20000) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  const std::string path = "/tmp/motioncue_csvwriter_" + std::to_string(::getpid()) + ".csv";
+  {
+    CsvWriter w(path);
+    for (double v : values) {
+      w.value(v);
+      w.end_row();
+    }
+    w.close();
+  }
+  std::ifstream f(path);
+  std::string line;
+  for (double v : values) {
+    ASSERT_TRUE(std::getline(f, line));
+    char expected[64];
+    *std::to_chars(expected, expected + sizeof expected, v).ptr = 0;
+    EXPECT_EQ(line, expected);
+    double back = 0;
+    std::from_chars(line.data(), line.data() + line.size(), back);
+    EXPECT_EQ(std::signbit(back), std::signbit(v)) << line;
+    EXPECT_EQ(back, v) << line;
+  }
+  std::remove(path.c_str());
 }
 
 TEST(Track, ResampleInterpolatesLinearly) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,7 +35,8 @@ class CsvWriter {
   void flush_buffer();
   std::FILE* file_ = nullptr;
   std::string path_;
-  std::vector<char> buf_;
+  static constexpr std::size_t kBufferSize = 1 << 20;
+  std::unique_ptr<char[]> buf_;
   std::size_t used_ = 0;
   bool first_in_row_ = true;
 };
