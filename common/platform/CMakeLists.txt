@@ -4,3 +4,6 @@ add_library(motioncue_platform STATIC src/geometry.cpp src/kinematics.cpp src/ac
                                       src/workspace.cpp)
 target_include_directories(motioncue_platform PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(motioncue_platform PUBLIC motioncue_math PRIVATE motioncue_warnings)
+# The platform's arithmetic never reads errno: without it GCC packs square roots two to an SSE2
+# instruction (results are the same: sqrt is correctly rounded either way).
+target_compile_options(motioncue_platform PRIVATE -fno-math-errno)

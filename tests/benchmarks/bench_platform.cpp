@@ -4,8 +4,10 @@
 #include <vector>
 
 #include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/platform/actuator_limiter.hpp"
 #include "motioncue/platform/kinematics.hpp"
+#include "motioncue/washout/washout_filter.hpp"
 
 using namespace motioncue;
 using namespace motioncue::platform;
@@ -52,13 +54,39 @@ void forward_kinematics(benchmark::State& state) {
   }
   ForwardKinematics fk(geometry());
   std::size_t k = 0;
+  double passes = 0;
   for (auto _ : state) {
     if (from_neutral) fk.reset();
-    benchmark::DoNotOptimize(fk.solve(lengths[k++ & 4095]));
+    const ForwardResult r = fk.solve(lengths[k++ & 4095]);
+    passes += r.iterations;  // Newton updates: the last pass only checks the residual
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["updates"] = passes / static_cast<double>(state.iterations());
+}
+
+// The cue path of one sample as the offline runner takes it: a washout step (AW4G), the
+// inverse kinematics from the rotation that step formed, and the limiting of the six lengths.
+void cue_path(benchmark::State& state) {
+  const auto params =
+      config::load_param_set(std::string(MOTIONCUE_CONFIG_DIR) + "/washout/AW4G.yaml").params;
+  washout::WashoutFilter f(params, geometry().pilot_head);
+  ActuatorLimiter lim(geometry());
+  std::vector<washout::WashoutInput> in(4096);
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const double t = static_cast<double>(k) * 0.002;
+    in[k].f_AA += Vec3(1.5 * std::sin(0.7 * t), 1.2 * std::sin(1.3 * t), std::sin(2.1 * t));
+    in[k].w_AA = Vec3(0.15 * std::sin(0.9 * t), 0.1 * std::sin(1.7 * t), 0.05 * std::sin(0.4 * t));
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    f.step(in[k++ & 4095], 0.002);
+    benchmark::DoNotOptimize(
+        lim.step(inverse_kinematics(geometry(), f.output().S, f.rotation()), 0.002));
   }
 }
 
 }  // namespace
 
 BENCHMARK(inverse_kinematics_with_limiting);
+BENCHMARK(cue_path);
 BENCHMARK(forward_kinematics)->Arg(0)->Arg(1)->ArgNames({"from_neutral"});

@@ -43,7 +43,8 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
     for (const auto& P : o.P)
       for (double p : P) csv.value(p);
     if (actuators) {
-      const platform::ActuatorOutput& a = actuators->step({o.S, o.beta}, track.dt);
+      const platform::ActuatorOutput& a =
+          actuators->step({o.S, o.beta}, filter.rotation(), track.dt);
       for (double l : a.command.length) csv.value(l);
       csv.value(static_cast<unsigned>(a.command.limited()));
       if (a.command.limited() != 0) ++sum.limited_steps;

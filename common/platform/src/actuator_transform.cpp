@@ -3,7 +3,11 @@
 namespace motioncue::platform {
 
 const ActuatorOutput& ActuatorTransform::step(const Pose& pose, double dt) {
-  out_.raw = inverse_kinematics(g_, pose);  // non-finite pose -> non-finite lengths -> held
+  return step(pose, RotationIS(EulerTrig(pose.beta)), dt);
+}
+
+const ActuatorOutput& ActuatorTransform::step(const Pose& pose, const RotationIS& L, double dt) {
+  out_.raw = inverse_kinematics(g_, pose.S, L);  // non-finite pose -> non-finite lengths -> held
   out_.command = limiter_.step(out_.raw, dt);
   const ForwardResult fr = fk_.solve(out_.command.length);
   out_.commanded_pose = fr.pose;

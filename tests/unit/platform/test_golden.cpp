@@ -46,8 +46,16 @@ TEST(Golden, InverseKinematicsAndLimitingBitForBit) {
   test::Fingerprint ik, limited;
   unsigned soft = 0, rate = 0, faults = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Lengths raw = inverse_kinematics(g, pose_at(k, rng, held));
+    const Pose p = pose_at(k, rng, held);
+    const Lengths raw = inverse_kinematics(g, p);
     ik.add_all(raw);
+    // From the rotation already formed (the cue path's form), the very same lengths.
+    const Lengths again = inverse_kinematics(g, p.S, RotationIS(EulerTrig(p.beta)));
+    for (std::size_t i = 0; i < kNumActuators; ++i) {
+      if (!std::isnan(raw[i])) {
+        ASSERT_EQ(again[i], raw[i]) << k;
+      }
+    }
     const ActuatorCommand& c = lim.step(raw, 0.002);
     limited.add_all(c.length);
     limited.add_all(c.velocity);

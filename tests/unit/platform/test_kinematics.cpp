@@ -68,9 +68,33 @@ TEST(Kinematics, ForwardFromThePreviousPoseTakesFewIterationsAlongATrajectory) {
     p.beta = Vec3(0.2 * std::sin(0.9 * t), 0.15 * std::sin(0.6 * t), 0.2 * std::sin(0.3 * t));
     const ForwardResult r = fk.solve(inverse_kinematics(g, p));
     ASSERT_TRUE(r.converged);
-    EXPECT_LE(r.iterations, 3);
+    // From the last solution moved on by its last change, one Newton update reaches the
+    // tolerance (two passes: the update and the check), once it has two solutions to go by.
+    EXPECT_LE(r.iterations, k < 2 ? 3 : 1) << k;
+    EXPECT_LT(r.residual, ForwardKinematics::kTolerance);
     EXPECT_LT((r.pose.S - p.S).norm(), 1e-9);
   }
+}
+
+// After a jump (a refused command, a reset elsewhere) the extrapolation points the wrong way for
+// one call: that call still converges, from the start it was given.
+TEST(Kinematics, ForwardConvergesAfterAJumpAndAfterAReset) {
+  const Geometry g = default_geometry();
+  ForwardKinematics fk(g);
+  Pose p;
+  for (int k = 0; k < 10; ++k) {
+    p.S = Vec3(0.001 * k, 0, 0);
+    ASSERT_TRUE(fk.solve(inverse_kinematics(g, p)).converged);
+  }
+  p.S = Vec3(-0.15, 0.1, 0.05);
+  p.beta = Vec3(0.1, -0.1, 0.2);
+  ForwardResult r = fk.solve(inverse_kinematics(g, p));
+  ASSERT_TRUE(r.converged);
+  EXPECT_LT((r.pose.S - p.S).norm(), 1e-9);
+  fk.reset();
+  r = fk.solve(inverse_kinematics(g, p));
+  ASSERT_TRUE(r.converged);
+  EXPECT_LT((r.pose.beta - p.beta).norm(), 1e-9);
 }
 
 TEST(Workspace, DefaultBaseHasTheReachOfItsClass) {

@@ -18,6 +18,8 @@ class ActuatorTransform {
  public:
   explicit ActuatorTransform(const Geometry& g) : g_(g), limiter_(g), fk_(g) {}
   const ActuatorOutput& step(const Pose& pose, double dt);
+  // The same with the pose's rotation L_IS already formed (by the washout filter).
+  const ActuatorOutput& step(const Pose& pose, const RotationIS& L, double dt);
   const ActuatorOutput& output() const { return out_; }
   std::uint64_t hard_clips() const { return limiter_.hard_clips(); }
   void reset();

@@ -12,6 +12,9 @@ struct Pose {
 };
 
 Lengths inverse_kinematics(const Geometry& g, const Pose& pose);
+// The same from the pose's rotation L_IS already formed (the washout's, in the cue path: the
+// three sines and cosines of an attitude are computed once).
+Lengths inverse_kinematics(const Geometry& g, const Vec3& S, const RotationIS& L);
 
 struct ForwardResult {
   Pose pose;
@@ -26,14 +29,17 @@ class ForwardKinematics {
   static constexpr int kMaxIterations = 10;
 
   explicit ForwardKinematics(const Geometry& g) : g_(g) {}
-  // Starts from the previous solution (the neutral pose at first): a few iterations per call at
-  // loop rate. Keeps the previous pose when it does not converge.
+  // Newton-Raphson from the previous solution extrapolated by its last change (the neutral pose
+  // at first and after reset()): one update per call at loop rate. Keeps the previous pose when
+  // it does not converge.
   ForwardResult solve(const Lengths& lengths);
-  void reset(const Pose& p = Pose{}) { guess_ = p; }
+  void reset(const Pose& p = Pose{});
 
  private:
   const Geometry& g_;
-  Pose guess_;
+  Pose guess_;           // the last solution
+  Pose previous_;        // the one before it
+  bool moving_ = false;  // both are solutions of successive calls: extrapolate
 };
 
 }  // namespace motioncue::platform

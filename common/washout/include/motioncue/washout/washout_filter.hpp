@@ -72,6 +72,9 @@ class WashoutFilter {
   bool step(const WashoutInput& in, double dt);
 
   const WashoutOutput& output() const { return out_; }
+  // L_IS of output().beta, formed by the pass: the inverse kinematics of the cue path takes it
+  // rather than computing the attitude's sines and cosines again.
+  const RotationIS& rotation() const { return rot_; }
   const ChannelState& channel(Pair p) const { return ch_[static_cast<std::size_t>(p)]; }
   std::uint64_t rejected_steps() const { return rejected_; }
   std::uint64_t resets() const { return resets_; }
