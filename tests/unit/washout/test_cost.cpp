@@ -55,6 +55,8 @@ TEST(Cost, PiecewiseLinearSegmentIsTheFloorOfTheQuotient) {
     for (int n = 0; n < 16; ++n, e = std::nextafter(e, 10.0))
       EXPECT_EQ(PL::segment(e), reference(e)) << std::hexfloat << e;
   }
+  EXPECT_EQ(PL::segment(0.0), reference(0.0));
+  EXPECT_EQ(PL::segment(-0.0), reference(-0.0));
   for (int n = 0; n <= 400000; ++n) {
     const double e = -2.1 + 4.2 * n / 400000;
     ASSERT_EQ(PL::segment(e), reference(e)) << std::hexfloat << e;

@@ -49,6 +49,10 @@ class PiecewiseLinearCost {
   // from that quotient by a few ulps, so only within 1e-9 of a knot can their floors differ:
   // there the division decides, as it does for the table.
   static int segment(double e) {
+    // A zero error is common (a parameter at its reference, where the bounds hold it) and sits
+    // on a knot: its segment is a constant, not a division.
+    constexpr int kZeroSegment = static_cast<int>((0.0 - kLo) / kWidth);
+    if (e == 0) return kZeroSegment;
     if (!(e >= kLo)) return 0;             // also NaN: the caller's state is already invalid
     if (!(e < kHi)) return kSegments - 1;  // before the cast: a huge e is no int
     const double q = (e - kLo) * (1.0 / kWidth);
