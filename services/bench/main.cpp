@@ -73,6 +73,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   std::vector<std::string> common_all = common;
   if (args.has("--security"))
     common_all.insert(common_all.end(), {"--security", args.get("--security")});
+  if (args.has("--cpus")) common_all.insert(common_all.end(), {"--cpus", args.get("--cpus")});
   std::vector<std::unique_ptr<service::Child>> procs;
   const char* names[3] = {"platform", "actuators", "washout"};
   const bool remote = args.has("--remote");  // they run on another computer: not started here

@@ -35,9 +35,10 @@ int run(cli::Args& args) {
   const std::string bin = args.has("--bin-dir") ? args.get("--bin-dir") : service::own_dir();
   const std::string out = args.get("--out");
   std::system(("mkdir -p '" + out + "'").c_str());
-  const std::vector<std::string> common{
+  std::vector<std::string> common{
       "--domain", args.get("--domain"), "--transport", args.get("--transport"),
       "--qos",    args.get("--qos"),    "--streams",   args.get("--streams")};
+  if (args.has("--cpus")) common.insert(common.end(), {"--cpus", args.get("--cpus")});
   std::vector<std::unique_ptr<service::Child>> procs;
   // The loop services real-time when this process may give it (root or RLIMIT_RTPRIO): on a
   // busy computer they keep their deadlines only so.

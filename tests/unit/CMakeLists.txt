@@ -16,5 +16,5 @@ motioncue_test(test_platform
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
 motioncue_test(test_service SOURCES service/test_step_guard.cpp service/test_convert.cpp service/test_console_text.cpp service/test_child_process.cpp
                service/test_stream_watch.cpp service/test_handoff.cpp
-               service/test_match_watch.cpp
+               service/test_match_watch.cpp service/test_cpu_list.cpp
                LIBS motioncue_service)

@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -92,16 +93,26 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                 "DDS Security: authenticate with this role's identity from DIR "
                 "(deploy/security/make-pki.sh) and talk only to authenticated, permitted peers")
         .option("--role", "NAME",
-                "the identity to take from --security's DIR (default: " + default_role(name) + ")");
+                "the identity to take from --security's DIR (default: " + default_role(name) + ")")
+        .option("--cpus", "LIST",
+                "run on these CPUs only, e.g. 0 or 0-1 (one computer: the chain on one CPU wakes "
+                "without cross-CPU interrupts)");
     args.flag("--check", "check the options (and --config's file) and exit: 0 when valid");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));
     if (args.has("--check")) {
       participant_options(args, name);  // throws a UsageError on what it finds wrong
+      if (args.has("--cpus")) try {
+          parse_cpu_list(args.get("--cpus"), static_cast<int>(std::min<long>(
+                                                 ::sysconf(_SC_NPROCESSORS_CONF), CPU_SETSIZE)));
+        } catch (const std::runtime_error& e) {
+          throw cli::UsageError(args.where("--cpus") + ": " + e.what());
+        }
       std::printf("%s: options valid\n", name.c_str());
       return 0;
     }
+    apply_cpu_affinity(args, name);
     bus::install_shutdown_handlers();
     return run(args);
   } catch (const cli::UsageError& e) {
@@ -111,6 +122,55 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     std::cerr << name << ": " << e.what() << "\n";
     return 1;
   }
+}
+
+std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
+  std::vector<int> cpus;
+  const auto number = [&](const std::string& item, const std::string& digits) {
+    if (digits.empty() || digits.size() > 4 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      throw std::runtime_error("'" + item + "' is not a CPU number or range N-M");
+    const int n = std::stoi(digits);
+    if (n >= cpu_count)
+      throw std::runtime_error("CPU " + digits + " does not exist (this computer has " +
+                               std::to_string(cpu_count) + ": 0-" + std::to_string(cpu_count - 1) +
+                               ")");
+    return n;
+  };
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::size_t dash = item.find('-');
+    const int lo = number(item, item.substr(0, dash));
+    const int hi = dash == std::string::npos ? lo : number(item, item.substr(dash + 1));
+    if (hi < lo) throw std::runtime_error("'" + item + "' is an empty range");
+    for (int c = lo; c <= hi; ++c) cpus.push_back(c);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::sort(cpus.begin(), cpus.end());
+  cpus.erase(std::unique(cpus.begin(), cpus.end()), cpus.end());
+  return cpus;
+}
+
+void apply_cpu_affinity(const cli::Args& args, const std::string& name) {
+  if (!args.has("--cpus")) return;
+  const int count = static_cast<int>(std::min<long>(::sysconf(_SC_NPROCESSORS_CONF), CPU_SETSIZE));
+  std::vector<int> cpus;
+  try {
+    cpus = parse_cpu_list(args.get("--cpus"), count);
+  } catch (const std::runtime_error& e) {
+    throw cli::UsageError(args.where("--cpus") + ": " + e.what());
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : cpus) CPU_SET(c, &set);
+  if (::sched_setaffinity(0, sizeof set, &set) != 0)
+    throw std::runtime_error("--cpus " + args.get("--cpus") + ": " + std::strerror(errno));
+  std::printf("%s: on CPUs %s\n", name.c_str(), args.get("--cpus").c_str());
+  std::fflush(stdout);
 }
 
 bool realtime_permitted() {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "motioncue/cli/args.hpp"
 #include "motioncue/dds/participant.hpp"
@@ -37,6 +38,14 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
 inline constexpr int kDdsPriority = 45;
 inline constexpr int kFlightPriority = 55;
 inline constexpr int kServoPriority = 60;
+
+// --cpus LIST: the CPUs a process may run on, "0", "0-1", "0,2-3" (each below cpu_count). On
+// one computer the chain's services on one CPU wake one another without a cross-CPU interrupt,
+// which a virtual machine pays dearly for (README "Figures"). Throws a std::runtime_error
+// naming what is wrong; the list, sorted, without repeats.
+std::vector<int> parse_cpu_list(const std::string& text, int cpu_count);
+// Applies --cpus to the whole process (before the participant: its threads inherit it).
+void apply_cpu_affinity(const cli::Args& args, const std::string& name);
 
 // Whether this process may use SCHED_FIFO (root, CAP_SYS_NICE, or RLIMIT_RTPRIO above zero).
 bool realtime_permitted();
