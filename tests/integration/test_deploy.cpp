@@ -1,9 +1,15 @@
 // The deployment files: the systemd units rendered for a prefix are valid and sandboxed
-// (systemd-analyze verify, and security at most 5), and every example service file is valid.
+// (systemd-analyze verify, and security at most 5), and every example service file is valid;
+// --cpus pins every thread of a service.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
+#include <dirent.h>
+#include <unistd.h>
 
+#include <cstdlib>
+#include <fstream>
+
+#include "config_files.hpp"
 #include "run_command.hpp"
 #include "suite_fixture.hpp"
 
@@ -19,6 +25,35 @@ double exposure(const std::string& report) {
   if (at == std::string::npos) return -1;
   const auto colon = report.find(": ", at);
   return colon == std::string::npos ? -1 : std::atof(report.c_str() + colon + 2);
+}
+
+// The "Cpus_allowed_list" of every thread of a process.
+std::vector<std::string> thread_cpus(pid_t pid) {
+  std::vector<std::string> out;
+  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return out;
+  while (const dirent* e = ::readdir(d)) {
+    if (e->d_name[0] == '.') continue;
+    std::ifstream f(dir + "/" + e->d_name + "/status");
+    for (std::string line; std::getline(f, line);)
+      if (line.rfind("Cpus_allowed_list:", 0) == 0) out.push_back(line.substr(line.find('\t') + 1));
+  }
+  ::closedir(d);
+  return out;
+}
+
+// --cpus takes before the participant: every thread of the service, Fast DDS's included, keeps
+// to the CPU it names (the last CPU of this computer, so that it is not the default).
+TEST(Deploy, CpusPinsEveryThreadOfAService) {
+  Suite s(61, "cpus");
+  const long last = ::sysconf(_SC_NPROCESSORS_ONLN) - 1;
+  Child& w =
+      s.start_ready("washout", {"--params", washout_config("CW"), "--cpus", std::to_string(last)});
+  ASSERT_TRUE(w.wait_for("on CPUs " + std::to_string(last), std::chrono::seconds(5)));
+  const auto cpus = thread_cpus(w.pid());
+  EXPECT_GT(cpus.size(), 3u) << "Fast DDS's threads should be there";
+  for (const std::string& c : cpus) EXPECT_EQ(c, std::to_string(last));
 }
 
 TEST(Deploy, TheUnitsForAPrefixAreValidAndSandboxed) {
