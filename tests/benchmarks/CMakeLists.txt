@@ -2,4 +2,5 @@
 add_executable(motioncue-benchmarks bench_washout.cpp bench_offline.cpp bench_platform.cpp)
 target_link_libraries(motioncue-benchmarks PRIVATE motioncue_washout motioncue_platform motioncue_offline motioncue_config
                       benchmark::benchmark benchmark::benchmark_main motioncue_warnings)
+target_include_directories(motioncue-benchmarks PRIVATE "${CMAKE_SOURCE_DIR}/tests/support")
 target_compile_definitions(motioncue-benchmarks PRIVATE MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")

@@ -2,12 +2,11 @@
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
-#include <charconv>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "csv_table.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/runner.hpp"
@@ -16,25 +15,6 @@
 using namespace motioncue;
 
 namespace {
-
-// The numbers of a CSV file's rows after its header.
-std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
-  std::ifstream f(path);
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(f, line)) {
-    std::vector<double> r;
-    for (const char* p = line.data(); p < line.data() + line.size();) {
-      double v = 0;
-      const auto res = std::from_chars(p, line.data() + line.size(), v);
-      r.push_back(v);
-      p = res.ptr + 1;
-    }
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
 
 // A 100,001-row track (200 s at 500 Hz) written once to a file named after this process.
 struct TrackFile {
@@ -86,10 +66,14 @@ void offline_format(benchmark::State& state) {
   const std::string out = "/tmp/motioncue_bench_" + std::to_string(::getpid()) + "_fmt.csv";
   const auto params =
       config::load_param_set(std::string(MOTIONCUE_CONFIG_DIR) + "/washout/AW4G.yaml").params;
-  std::vector<double> rows;
   offline::run_offline(in.track, params, out);
-  for (const auto& r : read_csv_rows(out)) rows.insert(rows.end(), r.begin(), r.end());
-  const std::size_t columns = offline::output_columns(false).size();
+  const test::Table table = test::read_table(out);
+  const std::size_t columns = table.header.size();
+  std::vector<const std::vector<double>*> cols;
+  for (const std::string& c : table.header) cols.push_back(&table[c]);
+  std::vector<double> rows;  // row after row
+  for (std::size_t k = 0; k < table.rows; ++k)
+    for (const auto* c : cols) rows.push_back((*c)[k]);
   for (auto _ : state) {
     offline::CsvWriter w(out);
     w.header(offline::output_columns(false));

@@ -166,9 +166,9 @@ CsvWriter::~CsvWriter() {
 
 void CsvWriter::header(const std::vector<std::string>& columns) {
   for (const auto& c : columns) {
+    if (used_ + c.size() + 2 > kBufferSize) flush_buffer();  // room for the comma too
     if (!first_in_row_) buf_[used_++] = ',';
     first_in_row_ = false;
-    if (used_ + c.size() + 2 > kBufferSize) flush_buffer();
     std::memcpy(buf_.get() + used_, c.data(), c.size());
     used_ += c.size();
   }

@@ -42,9 +42,8 @@ const ActuatorCommand& ActuatorLimiter::step(const Lengths& raw, double dt) {
       const double e = raw[i] - g_.neutral[i];
       const bool out = e >= 0;
       // Within the linear part (the common case) the soft map is the identity: no call.
-      const double es = std::abs(e) <= linear_[out][i]
-                            ? e
-                            : soft_limit(e, out ? stroke_[1][i] : stroke_[0][i], g_.soft_zone);
+      const double es =
+          std::abs(e) <= linear_[out][i] ? e : soft_limit(e, stroke_[out][i], g_.soft_zone);
       if (es != e) cmd_.soft_mask |= static_cast<std::uint8_t>(1u << i);
       target_[i] = g_.neutral[i] + es;
     } else {

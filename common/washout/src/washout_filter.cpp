@@ -157,7 +157,8 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
 bool WashoutFilter::state_finite() const {
   // One sum: a NaN or an infinity anywhere makes it non-finite (as would finite values near
   // 1e308, of a filter long diverged), summed as a tree rather than one long chain of
-  // additions. Every state reaches the outputs, the cost or the gradient within the pass.
+  // additions. It holds every integrated state of every pair (the rates and second derivatives
+  // are formed from them within the pass) and the outputs that do not pass through them.
   double acc = out_.w_S[0] + out_.w_S[1] + (out_.w_S[2] + out_.w_S_dot[0]) +
                ((out_.w_S_dot[1] + out_.w_S_dot[2]) + (out_.f_p[0] + out_.f_p[1])) + out_.f_p[2];
   for (const ChannelState& s : ch_) {
@@ -246,7 +247,7 @@ void WashoutFilter::adapt(double dt) {
     // it was (but for the sign of an all-zero gradient, and a step of G times a zero moves no d):
     // it is skipped, so a classical set (every W zero) pays for no cost at all. step_channel()
     // integrates the sensitivities whatever the weights: a live switch to G != 0 adapts from
-    // exact ones (tests/unit/washout/test_gradient.cpp).
+    // exact ones (Adaptive.ASwitchFromTheClassicalSetAdaptsFromExactSensitivities).
     std::array<double, 10> cp{};  // W_k c'(e_k)
     unrolled<10>([&](auto i) {
       if (!(weights_[c] & (1u << i))) return;

@@ -62,6 +62,21 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   return o;
 }
 
+namespace {
+
+// --cpus of this computer's CPUs; a UsageError naming where it was given when it is wrong.
+std::vector<int> requested_cpus(const cli::Args& args) {
+  if (!args.has("--cpus")) return {};
+  const long count = std::min<long>(::sysconf(_SC_NPROCESSORS_CONF), CPU_SETSIZE);
+  try {
+    return parse_cpu_list(args.get("--cpus"), static_cast<int>(count));
+  } catch (const std::runtime_error& e) {
+    throw cli::UsageError(args.where("--cpus") + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 std::string default_role(const std::string& executable) {
   if (executable == "motioncue-console" || executable == "motioncue-suite") return "instructor";
   if (executable == "motioncue-record") return "recorder";
@@ -103,12 +118,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     if (args.has("--config")) args.apply_config_file(args.get("--config"));
     if (args.has("--check")) {
       participant_options(args, name);  // throws a UsageError on what it finds wrong
-      if (args.has("--cpus")) try {
-          parse_cpu_list(args.get("--cpus"), static_cast<int>(std::min<long>(
-                                                 ::sysconf(_SC_NPROCESSORS_CONF), CPU_SETSIZE)));
-        } catch (const std::runtime_error& e) {
-          throw cli::UsageError(args.where("--cpus") + ": " + e.what());
-        }
+      requested_cpus(args);  // throws a UsageError on a list naming no CPU of this computer
       std::printf("%s: options valid\n", name.c_str());
       return 0;
     }
@@ -157,16 +167,9 @@ std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
 
 void apply_cpu_affinity(const cli::Args& args, const std::string& name) {
   if (!args.has("--cpus")) return;
-  const int count = static_cast<int>(std::min<long>(::sysconf(_SC_NPROCESSORS_CONF), CPU_SETSIZE));
-  std::vector<int> cpus;
-  try {
-    cpus = parse_cpu_list(args.get("--cpus"), count);
-  } catch (const std::runtime_error& e) {
-    throw cli::UsageError(args.where("--cpus") + ": " + e.what());
-  }
   cpu_set_t set;
   CPU_ZERO(&set);
-  for (int c : cpus) CPU_SET(c, &set);
+  for (int c : requested_cpus(args)) CPU_SET(c, &set);
   if (::sched_setaffinity(0, sizeof set, &set) != 0)
     throw std::runtime_error("--cpus " + args.get("--cpus") + ": " + std::strerror(errno));
   std::printf("%s: on CPUs %s\n", name.c_str(), args.get("--cpus").c_str());

@@ -5,9 +5,9 @@
 #   tests/benchmarks/compare/compare.sh [REVISION] [BUILD_DIR] [-- benchmark options]
 #
 # REVISION defaults to 777cb57, the straightforward implementation before issue 14; BUILD_DIR to
-# build (configured and built: its libraries are this build's side). The revision's sources are
-# taken with git show into a temporary directory, their namespaces renamed washout_base and
-# platform_base, and compiled with the project's flags. Prints the medians of 15 repetitions
+# build (configured and built: its libraries are this build's side). The revision's sources,
+# its header-only math included, are taken with git show into a temporary directory, their
+# namespaces renamed washout_base and platform_base, and compiled with the project's flags. Prints the medians of 15 repetitions
 # and each figure's ratio to the revision's.
 set -eu
 src=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -19,6 +19,11 @@ tmp=$(mktemp -d /tmp/motioncue-compare.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT INT TERM
 
 take() {  # take PATH_IN_REPO DEST: the revision's file, namespaces and includes renamed
+  # Its own frames header first (the revision's rotation and Euler kinematics, in its namespace).
+  case "$2" in
+    */platform*) echo '#include "base/motioncue/platform/frames.hpp"' >"$2" ;;
+    *) echo '#include "base/motioncue/washout/frames.hpp"' >"$2" ;;
+  esac
   git -C "$src" show "$rev:$1" | sed \
     -e 's/namespace motioncue::washout\b/namespace motioncue::washout_base/' \
     -e 's/namespace motioncue::platform {/namespace motioncue::platform_base {\
@@ -27,10 +32,15 @@ using platform::Geometry; using platform::Lengths; using platform::kNumActuators
     -e 's|"motioncue/washout/|"base/motioncue/washout/|' \
     -e 's|"motioncue/platform/kinematics.hpp"|"base/motioncue/platform/kinematics.hpp"|' \
     -e 's|"motioncue/platform/actuator_limiter.hpp"|"base/motioncue/platform/actuator_limiter.hpp"|' \
-    >"$2"
+    >>"$2"
 }
 
 mkdir -p "$tmp/base/motioncue/washout" "$tmp/base/motioncue/platform" "$tmp/src"
+for ns in washout platform; do  # math is header-only: a copy in each side's namespace
+  git -C "$src" show "$rev:common/math/include/motioncue/math/frames.hpp" |
+    sed "s/^namespace motioncue {/namespace motioncue::${ns}_base {/" \
+      >"$tmp/base/motioncue/$ns/frames.hpp"
+done
 for h in $(git -C "$src" ls-tree --name-only "$rev" common/washout/include/motioncue/washout/); do
   take "$h" "$tmp/base/motioncue/washout/$(basename "$h")"
 done

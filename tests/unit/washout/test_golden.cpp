@@ -123,7 +123,9 @@ TEST(Golden, EverySetAloneBitForBit) {
 
 TEST(Golden, LiveSwitchesBitForBit) {
   const auto& names = golden_sets();
+  ASSERT_EQ(names.size(), std::size(kSwitched));
   for (std::size_t i = 0; i < names.size(); ++i) {
+    ASSERT_EQ(names[i], kSwitched[i].name);
     const std::uint64_t h = run(
         {load(names[i]), load(names[(i + 1) % names.size()]), load(names[(i + 5) % names.size()])});
     EXPECT_EQ(h, kSwitched[i].hash) << names[i] << std::hex << " 0x" << h;

@@ -28,19 +28,8 @@ struct EulerTrig {
 };
 
 // L_IS = Rz(psi) Ry(theta) Rx(phi): simulator (or body) components to inertial components.
-// Its second row is the paper's eq. (1a).
-inline Mat3 rotation_is(const EulerTrig& t) {
-  Mat3 m;
-  m << t.cth * t.cpsi, t.sphi * t.sth * t.cpsi - t.cphi * t.spsi,
-      t.cphi * t.sth * t.cpsi + t.sphi * t.spsi,  //
-      t.cth * t.spsi, t.sphi * t.sth * t.spsi + t.cphi * t.cpsi,
-      t.cphi * t.sth * t.spsi - t.sphi * t.cpsi,  //
-      -t.sth, t.sphi * t.cth, t.cphi * t.cth;
-  return m;
-}
-
-// The nine elements of L_IS, each formed as in rotation_is(), for the written-out products
-// below: no 3x3 matrix is built and no Eigen product loop is called in the hot paths.
+// Its second row is the paper's eq. (1a). Its nine elements, with the products written out:
+// no 3x3 matrix is built and no Eigen product loop is called in the hot paths.
 struct RotationIS {
   double m00, m01, m02, m10, m11, m12, m20, m21, m22;
   explicit RotationIS(const EulerTrig& t)
@@ -65,6 +54,14 @@ struct RotationIS {
             m02 * v[0] + m12 * v[1] + m22 * v[2]};
   }
 };
+
+// L_IS as a matrix, for the code that is not a hot path.
+inline Mat3 rotation_is(const EulerTrig& t) {
+  const RotationIS r(t);
+  Mat3 m;
+  m << r.m00, r.m01, r.m02, r.m10, r.m11, r.m12, r.m20, r.m21, r.m22;
+  return m;
+}
 
 // T_S: body rates to Euler-angle rates; its first row is eq. (1b).
 inline Vec3 euler_rates_from_body_rates(const EulerTrig& t, const Vec3& w) {

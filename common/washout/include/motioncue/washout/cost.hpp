@@ -76,8 +76,8 @@ inline const PiecewiseLinearCost& PiecewiseLinearCost::instance() {
   return kPiecewiseLinearCost;
 }
 
-// Value and slope of one term; each operation as the plain formulas order it, so the results
-// are those of cost_value and cost_slope bit for bit.
+// Value and slope of one term, each operation in the order of the plain formulas e^N / 2^(N-1)
+// and N e^(N-1) / 2^(N-1) (the results of the separate formulas bit for bit).
 template <CostOrder N>
 inline CostTerm cost_term(double e) {
   if constexpr (N == CostOrder::kTwo) {
