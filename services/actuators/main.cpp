@@ -22,7 +22,7 @@ int run(cli::Args& args) {
   const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
   platform::ActuatorTransform transform(geometry);
 
-  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
+  service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_out(
       part, bus::topic::kActuatorCommand, part.stream_profile());
@@ -41,6 +41,7 @@ int run(cli::Args& args) {
         service::derive_header(cmd.header(), pose.header(), ++seq);
         cmd_out.write(cmd);
       });
+  realtime.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(

@@ -91,7 +91,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   }
 
   // The bench is the flight model here: real-time like it, when asked.
-  service::enter_realtime(args, kName);
+  service::RealtimeStart realtime(args, kName);
   bus::ParticipantOptions po;
   po.domain = domain;
   po.transport = bus::parse_transport(transport);
@@ -127,6 +127,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
           round_trip_us.emplace(x.command_seq(),
                                 static_cast<double>(now - x.header().origin_stamp_ns()) / 1e3);
       });
+  realtime.raise_new_threads();  // the participant's threads, not this one
   const std::int64_t give_up = bus::monotonic_ns() + 20'000'000'000;
   while (out.matched() < 1 || state.matched() < 1) {
     if (bus::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");

@@ -56,7 +56,7 @@ int run(cli::Args& args) {
   if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
   const long wait_for = args.get_int("--wait-subscribers", 0, 64);
 
-  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
+  service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(
       part, bus::topic::kAircraftMotion, part.stream_profile());
@@ -64,6 +64,7 @@ int run(cli::Args& args) {
       part, bus::topic::kFlightPhase, "state");
   bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in(
       part, bus::topic::kFlightCommand, "command", /*listen=*/true);
+  realtime.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(kName, {{"aircraft-motion readers (motioncue-washout)", "washout",

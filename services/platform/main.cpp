@@ -119,7 +119,7 @@ int run(cli::Args& args) {
   };
   service::Handoff<Motion> motion_box(16);
 
-  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
+  service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out(
       part, bus::topic::kPlatformState, part.stream_profile());
@@ -170,7 +170,8 @@ int run(cli::Args& args) {
         m.writer = guid_bytes(info);
         motion_box.put(m);
       });
-  // After the DDS threads exist (at kDdsPriority): the servo loop above them all.
+  realtime.raise_new_threads();  // the participant's threads at kDdsPriority
+  // The servo loop above them all.
   service::raise_loop_priority(args, kName, service::kServoPriority);
   std::unique_ptr<StopInput> stop_input;
   if (args.has("--stop-input")) stop_input = std::make_unique<StopInput>(args.get("--stop-input"));

@@ -55,7 +55,7 @@ int run(cli::Args& args) {
   std::string set_name = initial.configuration, rejected;
   unsigned long long target_revision = 0;
 
-  service::enter_realtime(args, kName);  // before the participant: its threads inherit it
+  service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
   bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
       part, bus::topic::kParamTargets, "state");
@@ -111,6 +111,7 @@ int run(cli::Args& args) {
         ++samples;
         if (hand_out && effective_box.try_put(limiter.effective())) hand_out = false;
       });
+  realtime.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(

@@ -3,7 +3,6 @@
 // --cpus pins every thread of a service.
 #include <gtest/gtest.h>
 
-#include <dirent.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -30,16 +29,11 @@ double exposure(const std::string& report) {
 // The "Cpus_allowed_list" of every thread of a process.
 std::vector<std::string> thread_cpus(pid_t pid) {
   std::vector<std::string> out;
-  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
-  DIR* d = ::opendir(dir.c_str());
-  if (d == nullptr) return out;
-  while (const dirent* e = ::readdir(d)) {
-    if (e->d_name[0] == '.') continue;
-    std::ifstream f(dir + "/" + e->d_name + "/status");
-    for (std::string line; std::getline(f, line);)
-      if (line.rfind("Cpus_allowed_list:", 0) == 0) out.push_back(line.substr(line.find('\t') + 1));
+  for (const auto& [tid, status] : thread_files(pid, "status")) {
+    const auto at = status.find("Cpus_allowed_list:\t");
+    if (at != std::string::npos)
+      out.push_back(status.substr(at + 19, status.find('\n', at) - at - 19));
   }
-  ::closedir(d);
   return out;
 }
 

@@ -4,8 +4,10 @@
 // where the process may not use it (CI runs as root and runs them).
 #include <gtest/gtest.h>
 
+#include <map>
 #include <mutex>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "PlatformPubSubTypes.h"
@@ -112,6 +114,53 @@ void start_realtime_chain(Suite& s) {
   GTEST_SKIP() << "needs SCHED_FIFO (root or RLIMIT_RTPRIO): the loop services cannot " \
                   "run real-time here"
 
+// Each thread of a process by id: its scheduling policy (0 SCHED_OTHER, 1 SCHED_FIFO) and
+// real-time priority, from /proc/PID/task/TID/stat (fields 41 and 40).
+std::map<int, std::pair<int, int>> thread_classes(pid_t pid) {
+  std::map<int, std::pair<int, int>> out;
+  for (const auto& [tid, text] : thread_files(pid, "stat")) {
+    const auto paren = text.rfind(')');  // the name in parentheses may hold spaces
+    if (paren == std::string::npos) continue;
+    std::istringstream fields(text.substr(paren + 1));
+    const std::vector<std::string> v{std::istream_iterator<std::string>(fields), {}};
+    if (v.size() < 39) continue;  // v[0] is field 3
+    out[tid] = {std::stoi(v[38]), std::stoi(v[37])};
+  }
+  return out;
+}
+
+// A real-time service starts up at normal priority and raises the participant's threads once
+// they exist: started at SCHED_FIFO 45 (which Fast DDS's threads would inherit), its start-up ran
+// tens of milliseconds at the priority of every other real-time service's receive threads, which
+// SCHED_FIFO never preempts for it, and a chain running beside it missed commands for 17 to 25 ms
+// (traced with perf sched). Its main thread (which did the start-up and then waits) stays at
+// normal priority; every Fast DDS thread is at kDdsPriority.
+TEST(RealTime, AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads) {
+  REQUIRE_REALTIME();
+  Suite s(40, "startclass");
+  for (const std::string svc : {"actuators", "washout"}) {
+    Child& c = s.start_ready(
+        svc, svc == "washout"
+                 ? std::vector<std::string>{"--params", washout_config("CW"), "--realtime"}
+                 : std::vector<std::string>{"--realtime"});
+    ASSERT_TRUE(c.wait_for("DDS threads at SCHED_FIFO", std::chrono::seconds(5))) << c.output();
+    const auto classes = thread_classes(c.pid());
+    ASSERT_EQ(classes.count(c.pid()), 1u) << svc;
+    EXPECT_EQ(classes.at(c.pid()), std::make_pair(SCHED_OTHER, 0))
+        << svc << ": the start-up thread ran real-time";
+    int dds = 0;
+    for (const auto& [tid, cls] : classes)
+      if (cls == std::make_pair(SCHED_FIFO, service::kDdsPriority)) ++dds;
+    // Fast DDS 2.9 on UDP: an event thread and a receive thread per listening port (at least
+    // the unicast metatraffic, the multicast metatraffic and the user data).
+    EXPECT_GE(dds, 3) << svc << ": the participant's threads were not raised";
+    // Everything else (the match watch, the main thread) at normal priority.
+    for (const auto& [tid, cls] : classes)
+      EXPECT_TRUE(cls.first == SCHED_OTHER || cls.second == service::kDdsPriority)
+          << svc << " thread " << tid << " at policy " << cls.first << " priority " << cls.second;
+  }
+}
+
 // Issue 10's load: two CPU hogs at normal priority on the 2-core machine while the suite runs
 // at --realtime. The base stays engaged, with no fault, no clip and no stall of its commands.
 TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
@@ -167,7 +216,7 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   unsigned long long after_kill = 0, after_start = 0;
   for (std::int64_t k : kills) {
     after_kill = std::max(after_kill, watch.max_gap_within(k, 2'500'000'000));
-    for (const auto& g : watch.gaps())  // where the long ones fall (lease expiry: about 2.3 s)
+    for (const auto& g : watch.gaps())  // where the long ones fall
       if (g.first >= k && g.first <= k + 2'500'000'000 && g.second > 4)
         std::printf("  gap of %llu ticks %.3f s after a kill\n", g.second,
                     static_cast<double>(g.first - k) / 1e9);
@@ -182,8 +231,11 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   EXPECT_EQ(sum.left_engaged, 0u);
   // Never a hold-up the base's watchdog (50 ms) could see: data sharing's dead-reader lock held
   // writers up for a second. Issue 10 asks for at most two periods (4 ticks): measured by the
-  // platform itself, 5 to 16 ticks, the longest about 2.3 s after a kill (the dead reader's
-  // lease expiring), so that is reported, not asserted.
+  // platform itself, 5 to 7 ticks after the kills in twelve runs beside the other integration
+  // tests (12 once, as a reader joined), so that is reported, not asserted. (Gaps of 10 to 24 ticks
+  // that once reached this bound came from real-time services of a parallel test starting up at
+  // SCHED_FIFO 45: perf sched showed this chain's washout runnable for 17 ms behind them. Services
+  // now start at normal priority; see AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads.)
   EXPECT_LT(after_kill, 40u);
 }
 

@@ -1,5 +1,6 @@
 #include "motioncue/service/service.hpp"
 
+#include <dirent.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
@@ -206,12 +207,24 @@ bool set_fifo(const std::string& name, int priority) {
 
 }  // namespace
 
-bool enter_realtime(const cli::Args& args, const std::string& name) {
-  if (!args.has("--realtime")) return false;
+std::vector<int> own_threads() {
+  std::vector<int> ids;
+  if (DIR* d = ::opendir("/proc/self/task")) {
+    while (const dirent* e = ::readdir(d))
+      if (e->d_name[0] != '.') ids.push_back(std::atoi(e->d_name));
+    ::closedir(d);
+  }
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+RealtimeStart::RealtimeStart(const cli::Args& args, std::string name)
+    : on_(args.has("--realtime")), name_(std::move(name)) {
+  if (!on_) return;
   const bool locked = ::mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   if (!locked)
     std::fprintf(stderr, "%s: --realtime: cannot lock memory (%s): pages may fault in later\n",
-                 name.c_str(), std::strerror(errno));
+                 name_.c_str(), std::strerror(errno));
   ::mallopt(M_TRIM_THRESHOLD, -1);  // freed memory stays with the process, locked
   ::mallopt(M_MMAP_MAX, 0);         // no allocation gets pages of its own to give back
   // Threads created from now on (Fast DDS's) get 2 MB stacks, not the 8 MB default: locked,
@@ -223,12 +236,34 @@ bool enter_realtime(const cli::Args& args, const std::string& name) {
     pthread_attr_destroy(&attr);
   }
   prefault_stack();
-  const bool fifo = set_fifo(name, kDdsPriority);
-  std::printf("%s: realtime: SCHED_FIFO %s, memory %s\n", name.c_str(),
-              fifo ? std::to_string(kDdsPriority).c_str() : "refused",
-              locked ? "locked" : "not locked");
+  std::printf("%s: realtime: memory %s\n", name_.c_str(), locked ? "locked" : "not locked");
   std::fflush(stdout);
-  return fifo;
+  before_ = own_threads();
+}
+
+bool RealtimeStart::raise_new_threads() {
+  if (!on_) return false;
+  sched_param sp{};
+  sp.sched_priority = kDdsPriority;
+  int raised = 0, refused = 0, why = 0;
+  for (int tid : own_threads()) {
+    if (std::binary_search(before_.begin(), before_.end(), tid)) continue;
+    if (::sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) {
+      ++raised;
+    } else if (errno != ESRCH) {  // a thread that has ended meanwhile is no matter
+      ++refused;
+      why = errno;
+    }
+  }
+  if (refused > 0)
+    std::fprintf(stderr,
+                 "%s: --realtime: cannot use SCHED_FIFO %d for %d DDS threads (%s; needs root, "
+                 "CAP_SYS_NICE or RLIMIT_RTPRIO): they run at normal priority\n",
+                 name_.c_str(), kDdsPriority, refused, std::strerror(why));
+  std::printf("%s: realtime: %d DDS threads at SCHED_FIFO %d\n", name_.c_str(), raised,
+              kDdsPriority);
+  std::fflush(stdout);
+  return refused == 0 && raised > 0;
 }
 
 void normal_priority() {

@@ -32,9 +32,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
 // --realtime, SCHED_FIFO priorities (documented in the README). Every Fast DDS thread of a
 // real-time service runs at kDdsPriority: with no data sharing, samples arrive on the
 // participant's UDP receive threads (and the washout and the actuators step their blocks
-// there), and Fast DDS 2.9 has no per-thread scheduling settings, so its threads take the class
-// of the thread that creates the participant. Loops of their own run above them; the servo
-// loop, the safety loop, above everything.
+// there). Loops of their own run above them; the servo loop, the safety loop, above everything.
 inline constexpr int kDdsPriority = 45;
 inline constexpr int kFlightPriority = 55;
 inline constexpr int kServoPriority = 60;
@@ -50,12 +48,33 @@ void apply_cpu_affinity(const cli::Args& args, const std::string& name);
 // Whether this process may use SCHED_FIFO (root, CAP_SYS_NICE, or RLIMIT_RTPRIO above zero).
 bool realtime_permitted();
 
-// Before the participant, when --realtime is given: locks the memory (every page now and later
-// resident; malloc keeps what it frees, so the loop never faults a page in), pre-faults the
-// calling thread's stack, and puts it at SCHED_FIFO kDdsPriority so that every thread the
-// participant creates inherits it. Says what it did, or why it could not (then goes on at
-// normal priority). Returns whether SCHED_FIFO took.
-bool enter_realtime(const cli::Args& args, const std::string& name);
+// --realtime around the participant, in two steps. Fast DDS 2.9 has no per-thread scheduling
+// settings: its threads take the class of the thread that creates them. Creating the participant
+// at SCHED_FIFO would put the whole start-up (configuration, the participant, its endpoints: tens
+// of milliseconds of CPU) at kDdsPriority too, where it held up the DDS threads of every other
+// real-time service on the computer (same priority under SCHED_FIFO: never preempted) for 17 to
+// 25 ms, and a chain running beside a starting service missed commands. So the start-up runs at
+// normal priority and the participant's threads are raised once they exist.
+class RealtimeStart {
+ public:
+  // Before the participant, when --realtime is given: locks the memory (every page now and later
+  // resident; malloc keeps what it frees, so the loop never faults a page in), gives threads
+  // started from now on 2 MB stacks, pre-faults the calling thread's stack, and notes the
+  // process's threads. The calling thread's class is left as it is.
+  RealtimeStart(const cli::Args& args, std::string name);
+  // After the participant and its endpoints: every thread started since the constructor (Fast
+  // DDS's) at SCHED_FIFO kDdsPriority. Says what it did, or why it could not (then everything
+  // goes on at normal priority). Returns whether SCHED_FIFO took; false without --realtime.
+  bool raise_new_threads();
+
+ private:
+  bool on_ = false;
+  std::string name_;
+  std::vector<int> before_;  // thread ids at construction
+};
+
+// The ids of the calling process's threads, sorted (from /proc/self/task).
+std::vector<int> own_threads();
 
 // The calling loop thread's own SCHED_FIFO priority (with --realtime), its stack pre-faulted.
 void raise_loop_priority(const cli::Args& args, const std::string& name, int priority);
