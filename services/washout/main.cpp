@@ -111,7 +111,11 @@ int run(cli::Args& args) {
         ++samples;
         if (hand_out && effective_box.try_put(limiter.effective())) hand_out = false;
       });
-  realtime.raise_new_threads();  // the participant's threads, not this one
+  realtime.raise_new_threads();  // the participant's threads
+  // This thread's parameter loop writes the status through the participant, whose send lock
+  // the sample path's writes take too: at normal priority, preempted while holding it, it
+  // would hold the poses up. It goes real-time once the start-up is over.
+  service::raise_loop_priority(args, kName, service::kDdsPriority);
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
   service::MatchWatch seen(

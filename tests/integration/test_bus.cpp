@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -72,6 +73,30 @@ TEST(Bus, AnOnSampleReaderGetsEverySampleInOrderAndNothingOnceStopped) {
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::lock_guard<std::mutex> lk(m);
   EXPECT_EQ(got.size(), 200u) << "on_sample ran after stop()";
+}
+
+// Match counts come from match events (no lock of the writer's or the reader's, which a
+// real-time write takes too): they rise as endpoints match and fall as they go, for a writer, a
+// taking reader and an on-sample reader alike.
+TEST(Bus, MatchCountsFollowEndpointsComingAndGoing) {
+  Participant pub(options(35, "test-pub")), sub(options(35, "test-sub"));
+  PoseWriter w(pub, topic::kPlatformPose, pub.stream_profile());
+  EXPECT_EQ(w.matched(), 0);
+  auto taking = std::make_unique<PoseReader>(sub, topic::kPlatformPose, sub.stream_profile());
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1 && taking->matched() == 1; }));
+  auto on_sample =
+      std::make_unique<PoseReader>(sub, topic::kPlatformPose, sub.stream_profile(),
+                                   PoseReader::OnSample([](const msg::PlatformPose&) {}));
+  ASSERT_TRUE(eventually([&] { return w.matched() == 2 && on_sample->matched() == 1; }));
+  taking.reset();
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1; }));
+  {
+    PoseWriter second(pub, topic::kPlatformPose, pub.stream_profile());
+    ASSERT_TRUE(eventually([&] { return on_sample->matched() == 2 && second.matched() == 1; }));
+  }
+  ASSERT_TRUE(eventually([&] { return on_sample->matched() == 1; }));
+  on_sample.reset();
+  ASSERT_TRUE(eventually([&] { return w.matched() == 0; }));
 }
 
 TEST(Bus, AListeningReaderTakesWhatArrivedAndCountsMissedDeadlines) {

@@ -133,31 +133,37 @@ std::map<int, std::pair<int, int>> thread_classes(pid_t pid) {
 // they exist: started at SCHED_FIFO 45 (which Fast DDS's threads would inherit), its start-up ran
 // tens of milliseconds at the priority of every other real-time service's receive threads, which
 // SCHED_FIFO never preempts for it, and a chain running beside it missed commands for 17 to 25 ms
-// (traced with perf sched). Its main thread (which did the start-up and then waits) stays at
-// normal priority; every Fast DDS thread is at kDdsPriority.
+// (traced with perf sched). The actuators' main thread (which did the start-up and then waits)
+// stays at normal priority; the washout's goes to kDdsPriority after the start-up (its parameter
+// loop writes through the participant's send lock); every Fast DDS thread is at kDdsPriority, and
+// nothing else is real-time.
 TEST(RealTime, AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads) {
   REQUIRE_REALTIME();
-  Suite s(40, "startclass");
-  for (const std::string svc : {"actuators", "washout"}) {
-    Child& c = s.start_ready(
-        svc, svc == "washout"
-                 ? std::vector<std::string>{"--params", washout_config("CW"), "--realtime"}
-                 : std::vector<std::string>{"--realtime"});
+  Suite s(62, "startclass");
+  struct Case {
+    std::string svc;
+    std::vector<std::string> args;
+    std::pair<int, int> main_class;
+  };
+  for (const Case& k : {Case{"actuators", {"--realtime"}, {SCHED_OTHER, 0}},
+                        Case{"washout",
+                             {"--params", washout_config("CW"), "--realtime"},
+                             {SCHED_FIFO, service::kDdsPriority}}}) {
+    Child& c = s.start_ready(k.svc, k.args);
     ASSERT_TRUE(c.wait_for("DDS threads at SCHED_FIFO", std::chrono::seconds(5))) << c.output();
     const auto classes = thread_classes(c.pid());
-    ASSERT_EQ(classes.count(c.pid()), 1u) << svc;
-    EXPECT_EQ(classes.at(c.pid()), std::make_pair(SCHED_OTHER, 0))
-        << svc << ": the start-up thread ran real-time";
+    ASSERT_EQ(classes.count(c.pid()), 1u) << k.svc;
+    EXPECT_EQ(classes.at(c.pid()), k.main_class) << k.svc << ": the main thread's class";
     int dds = 0;
     for (const auto& [tid, cls] : classes)
-      if (cls == std::make_pair(SCHED_FIFO, service::kDdsPriority)) ++dds;
+      if (tid != c.pid() && cls == std::make_pair(SCHED_FIFO, service::kDdsPriority)) ++dds;
     // Fast DDS 2.9 on UDP: an event thread and a receive thread per listening port (at least
     // the unicast metatraffic, the multicast metatraffic and the user data).
-    EXPECT_GE(dds, 3) << svc << ": the participant's threads were not raised";
-    // Everything else (the match watch, the main thread) at normal priority.
+    EXPECT_GE(dds, 3) << k.svc << ": the participant's threads were not raised";
+    // Everything else (the match watch) at normal priority.
     for (const auto& [tid, cls] : classes)
       EXPECT_TRUE(cls.first == SCHED_OTHER || cls.second == service::kDdsPriority)
-          << svc << " thread " << tid << " at policy " << cls.first << " priority " << cls.second;
+          << k.svc << " thread " << tid << " at policy " << cls.first << " priority " << cls.second;
   }
 }
 

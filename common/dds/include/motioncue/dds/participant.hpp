@@ -6,6 +6,7 @@
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -131,7 +132,9 @@ class Writer {
  public:
   Writer(Participant& p, const std::string& topic_name, const std::string& profile)
       : p_(p), topic_(topic_name) {
-    w_ = p.publisher()->create_datawriter_with_profile(p.topic<PubSubType>(topic_name), profile);
+    w_ = p.publisher()->create_datawriter_with_profile(
+        p.topic<PubSubType>(topic_name), profile, &matches_,
+        eprosima::fastdds::dds::StatusMask::publication_matched());
     if (w_ == nullptr)
       throw std::runtime_error("cannot create writer on " + topic_name + " with profile " +
                                profile + (p.secure() ? " (not permitted to this role?)" : ""));
@@ -160,13 +163,23 @@ class Writer {
         static_cast<uint32_t>((timeout.count() % 1000) * 1'000'000));
     return w_->wait_for_acknowledgments(d) == ReturnCode_t::RETCODE_OK;
   }
-  int matched() const {
-    eprosima::fastdds::dds::PublicationMatchedStatus s;
-    w_->get_publication_matched_status(s);
-    return s.current_count;
-  }
+  // The readers matched now, as the last match event said: read without a lock. (Fast DDS's
+  // get_publication_matched_status takes the writer's mutex, which write() takes too: a
+  // normal-priority thread asking while busy computers preempted it held a real-time writer's
+  // writes up to 10 ms.)
+  int matched() const { return matches_.count.load(std::memory_order_acquire); }
 
  private:
+  // Counts matches on the Fast DDS thread that learns of them (a store, nothing more).
+  struct MatchCount : eprosima::fastdds::dds::DataWriterListener {
+    std::atomic<int> count{0};
+    void on_publication_matched(
+        eprosima::fastdds::dds::DataWriter*,
+        const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+      count.store(s.current_count, std::memory_order_release);
+    }
+  };
+  MatchCount matches_;
   Participant& p_;
   std::string topic_;
   eprosima::fastdds::dds::DataWriter* w_ = nullptr;
@@ -243,11 +256,9 @@ class Reader {
                                            static_cast<uint32_t>((timeout - secs).count()));
     return waitset_.wait(active, d) == ReturnCode_t::RETCODE_OK;
   }
-  int matched() const {
-    eprosima::fastdds::dds::SubscriptionMatchedStatus s;
-    r_->get_subscription_matched_status(s);
-    return s.current_count;
-  }
+  // The writers matched now, as the last match event said: read without a lock (see
+  // Writer::matched()).
+  int matched() const { return listener_.matched.load(std::memory_order_acquire); }
   std::int64_t last_arrival_ns() const {
     return listener_.arrival_ns.load(std::memory_order_acquire);
   }
@@ -269,8 +280,9 @@ class Reader {
   void create(const std::string& topic_name, const std::string& profile, bool listen) {
     using eprosima::fastdds::dds::StatusMask;
     r_ = p_.subscriber()->create_datareader_with_profile(
-        p_.topic<PubSubType>(topic_name), profile, listen ? &listener_ : nullptr,
-        listen ? StatusMask::data_available() : StatusMask::none());
+        p_.topic<PubSubType>(topic_name), profile, &listener_,
+        listen ? StatusMask::data_available() << StatusMask::subscription_matched()
+               : StatusMask::subscription_matched());
     if (r_ == nullptr)
       throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
                                profile + (p_.secure() ? " (not permitted to this role?)" : ""));
@@ -282,9 +294,15 @@ class Reader {
     Reader& reader;
     std::atomic<std::int64_t> arrival_ns{0};
     std::atomic<std::uint64_t> arrivals{0};
-    std::mutex m;  // held while on_sample runs
+    std::atomic<int> matched{0};  // writers matched, from the last match event
+    std::mutex m;                 // held while on_sample runs
     bool enabled = true;
     // `dr` is valid here even while create_datareader has not returned (r_ not yet set).
+    void on_subscription_matched(
+        eprosima::fastdds::dds::DataReader*,
+        const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+      matched.store(s.current_count, std::memory_order_release);
+    }
     void on_data_available(eprosima::fastdds::dds::DataReader* dr) override {
       arrival_ns.store(monotonic_ns(), std::memory_order_release);
       arrivals.fetch_add(1, std::memory_order_release);
