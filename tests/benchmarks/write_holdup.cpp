@@ -10,6 +10,7 @@
 // and, for comparison, idle.
 #include <pthread.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,6 +30,7 @@ namespace {
 using namespace motioncue;
 using MotionWriter = bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType>;
 using MotionReader = bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType>;
+constexpr int kWriterPriority = 50;
 
 struct Result {
   long writes = 0, over_1ms = 0;
@@ -36,29 +38,27 @@ struct Result {
   unsigned long long asked = 0;
 };
 
-// 500 Hz writes at SCHED_FIFO 50 for `seconds`, while another thread asks for match counts
-// (when `ask`) or sleeps.
+// 500 Hz writes at SCHED_FIFO kWriterPriority for `seconds`, while another thread asks for match
+// counts (when `ask`) or sleeps.
 Result run(MotionWriter& w, const MotionReader& r, bool ask, double seconds) {
   std::atomic<bool> stop{false};
   std::atomic<unsigned long long> asked{0};
+  std::atomic<int> seen{0};  // what the asker saw, stored: the calls are not optimised away
   std::thread asker([&] {
     while (!stop.load(std::memory_order_relaxed)) {
       if (!ask) {
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
         continue;
       }
-      if (w.matched() + r.matched() < 0) break;  // never: the calls are the load
+      seen.store(w.matched() + r.matched(), std::memory_order_relaxed);
       asked.fetch_add(1, std::memory_order_relaxed);
     }
   });
   Result res;
   std::thread writer([&] {
     sched_param sp{};
-    sp.sched_priority = 50;
-    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0) {
-      std::fprintf(stderr, "motioncue-write-holdup: SCHED_FIFO refused (needs root)\n");
-      std::exit(1);
-    }
+    sp.sched_priority = kWriterPriority;
+    pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);  // permitted: main() checked
     msg::AircraftMotion sample;
     std::int64_t next = bus::monotonic_ns();
     const std::int64_t end = next + static_cast<std::int64_t>(seconds * 1e9);
@@ -83,7 +83,23 @@ Result run(MotionWriter& w, const MotionReader& r, bool ask, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const double seconds = argc > 1 ? std::atof(argv[1]) : 10.0;
+  char* end = nullptr;
+  const double seconds = argc > 1 ? std::strtod(argv[1], &end) : 10.0;
+  if (argc > 2 || (argc > 1 && *end != '\0') || !(seconds > 0 && seconds <= 600)) {
+    std::fprintf(stderr, "usage: motioncue-write-holdup [SECONDS in (0, 600], default 10]\n");
+    return 2;
+  }
+  // SCHED_FIFO must be permitted before any hog is started: try it on this thread, and back.
+  sched_param sp{};
+  sp.sched_priority = kWriterPriority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    std::fprintf(stderr,
+                 "motioncue-write-holdup: SCHED_FIFO refused (needs root, CAP_SYS_NICE or "
+                 "RLIMIT_RTPRIO)\n");
+    return 1;
+  }
+  sp.sched_priority = 0;
+  sched_setscheduler(0, SCHED_OTHER, &sp);
   cpu_set_t one;  // everything on CPU 0, the hogs too: the asker is preempted while it asks
   CPU_ZERO(&one);
   CPU_SET(0, &one);
@@ -91,9 +107,11 @@ int main(int argc, char** argv) {
   std::vector<pid_t> hogs;
   for (int i = 0; i < 2; ++i) {
     const pid_t p = fork();
-    if (p == 0)
+    if (p == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // gone with the tool, however it ends
       for (;;) {
       }
+    }
     hogs.push_back(p);
   }
   bus::ParticipantOptions o;

@@ -3,7 +3,6 @@
 // end (the Child destructor kills whatever is still running, even when an assertion failed).
 #pragma once
 
-#include <dirent.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -27,16 +26,10 @@ using service::Child;
 // One file of every thread of a process (/proc/PID/task/TID/NAME: "status", "stat"), by thread id.
 inline std::map<int, std::string> thread_files(pid_t pid, const std::string& name) {
   std::map<int, std::string> out;
-  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
-  DIR* d = ::opendir(dir.c_str());
-  if (d == nullptr) return out;
-  while (const dirent* e = ::readdir(d)) {
-    if (e->d_name[0] == '.') continue;
-    std::ifstream f(dir + "/" + e->d_name + "/" + name);
-    out[std::atoi(e->d_name)] =
-        std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  for (const int tid : service::thread_ids(pid)) {
+    std::ifstream f("/proc/" + std::to_string(pid) + "/task/" + std::to_string(tid) + "/" + name);
+    out[tid] = std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   }
-  ::closedir(d);
   return out;
 }
 

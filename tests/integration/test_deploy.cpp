@@ -29,10 +29,12 @@ double exposure(const std::string& report) {
 // The "Cpus_allowed_list" of every thread of a process.
 std::vector<std::string> thread_cpus(pid_t pid) {
   std::vector<std::string> out;
+  const std::string key = "Cpus_allowed_list:\t";
   for (const auto& [tid, status] : thread_files(pid, "status")) {
-    const auto at = status.find("Cpus_allowed_list:\t");
-    if (at != std::string::npos)
-      out.push_back(status.substr(at + 19, status.find('\n', at) - at - 19));
+    const auto at = status.find(key);
+    if (at == std::string::npos) continue;
+    const auto from = at + key.size();
+    out.push_back(status.substr(from, status.find('\n', from) - from));
   }
   return out;
 }

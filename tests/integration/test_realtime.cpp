@@ -237,8 +237,8 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   EXPECT_EQ(sum.left_engaged, 0u);
   // Never a hold-up the base's watchdog (50 ms) could see: data sharing's dead-reader lock held
   // writers up for a second. Issue 10 asks for at most two periods (4 ticks): measured by the
-  // platform itself, 5 to 7 ticks after the kills in twelve runs beside the other integration
-  // tests (12 once, as a reader joined), so that is reported, not asserted. (Gaps of 10 to 24 ticks
+  // platform itself, 5 ticks, but for one each of 7, 11 and 12, in 24 runs beside the other
+  // integration tests, so that is reported, not asserted. (Gaps of 10 to 24 ticks
   // that once reached this bound came from real-time services of a parallel test starting up at
   // SCHED_FIFO 45: perf sched showed this chain's washout runnable for 17 ms behind them. Services
   // now start at normal priority; see AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads.)

@@ -207,9 +207,10 @@ bool set_fifo(const std::string& name, int priority) {
 
 }  // namespace
 
-std::vector<int> own_threads() {
+std::vector<int> thread_ids(int pid) {
   std::vector<int> ids;
-  if (DIR* d = ::opendir("/proc/self/task")) {
+  const std::string dir = pid == 0 ? "/proc/self/task" : "/proc/" + std::to_string(pid) + "/task";
+  if (DIR* d = ::opendir(dir.c_str())) {
     while (const dirent* e = ::readdir(d))
       if (e->d_name[0] != '.') ids.push_back(std::atoi(e->d_name));
     ::closedir(d);
@@ -238,7 +239,7 @@ RealtimeStart::RealtimeStart(const cli::Args& args, std::string name)
   prefault_stack();
   std::printf("%s: realtime: memory %s\n", name_.c_str(), locked ? "locked" : "not locked");
   std::fflush(stdout);
-  before_ = own_threads();
+  before_ = thread_ids();
 }
 
 bool RealtimeStart::raise_new_threads() {
@@ -246,7 +247,7 @@ bool RealtimeStart::raise_new_threads() {
   sched_param sp{};
   sp.sched_priority = kDdsPriority;
   int raised = 0, refused = 0, why = 0;
-  for (int tid : own_threads()) {
+  for (int tid : thread_ids()) {
     if (std::binary_search(before_.begin(), before_.end(), tid)) continue;
     if (::sched_setscheduler(tid, SCHED_FIFO, &sp) == 0) {
       ++raised;

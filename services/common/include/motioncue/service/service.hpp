@@ -63,8 +63,10 @@ class RealtimeStart {
   // process's threads. The calling thread's class is left as it is.
   RealtimeStart(const cli::Args& args, std::string name);
   // After the participant and its endpoints: every thread started since the constructor (Fast
-  // DDS's) at SCHED_FIFO kDdsPriority. Says what it did, or why it could not (then everything
-  // goes on at normal priority). Returns whether SCHED_FIFO took; false without --realtime.
+  // DDS's) at SCHED_FIFO kDdsPriority. A thread Fast DDS starts later (its log thread, at the
+  // first warning) stays at normal priority: none is on the sample path. Says what it did, or why
+  // it could not (then everything goes on at normal priority). Returns whether SCHED_FIFO took;
+  // false without --realtime.
   bool raise_new_threads();
 
  private:
@@ -73,8 +75,9 @@ class RealtimeStart {
   std::vector<int> before_;  // thread ids at construction
 };
 
-// The ids of the calling process's threads, sorted (from /proc/self/task).
-std::vector<int> own_threads();
+// The ids of a process's threads (0: the calling process), sorted, from /proc/PID/task; none
+// when the process is gone.
+std::vector<int> thread_ids(int pid = 0);
 
 // The calling loop thread's own SCHED_FIFO priority (with --realtime), its stack pre-faulted.
 void raise_loop_priority(const cli::Args& args, const std::string& name, int priority);
