@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <utility>
 
 #include "motioncue/washout/cost.hpp"
@@ -156,20 +158,30 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
 
 bool WashoutFilter::state_finite() const {
   // One sum: a NaN or an infinity anywhere makes it non-finite (as would finite values near
-  // 1e308, of a filter long diverged), summed as a tree rather than one long chain of
-  // additions. It holds every integrated state of every pair (the rates and second derivatives
-  // are formed from them within the pass) and the outputs that do not pass through them.
-  double acc = out_.w_S[0] + out_.w_S[1] + (out_.w_S[2] + out_.w_S_dot[0]) +
-               ((out_.w_S_dot[1] + out_.w_S_dot[2]) + (out_.f_p[0] + out_.f_p[1])) + out_.f_p[2];
-  for (const ChannelState& s : ch_) {
-    const double a = (s.xi + s.S) + (s.Sd + s.bH) + ((s.bHd + s.chi) + (s.bL + s.bT));
-    const double b =
-        (s.P[0] + s.P[1]) + (s.P[2] + s.P[3]) + ((s.dJdP[0] + s.dJdP[1]) + (s.dJdP[2] + s.dJdP[3]));
-    const double d = (s.sig[0] + s.sig[1]) + (s.sig[2] + s.sigd[0]) +
-                     ((s.sigd[1] + s.sigd[2]) + (s.eta + s.zeta));
-    acc += (a + b) + (d + (s.bLd + s.J));
+  // 1e308, of a filter long diverged). It holds every value of every pair's state and the
+  // outputs that do not pass through them: the states two at a time (GCC's vector extension,
+  // each lane the IEEE sum of its own values on any target) in two chains, half the
+  // instructions of summing them one by one.
+  using V2 = double __attribute__((vector_size(16)));
+  static_assert(
+      std::is_trivially_copyable_v<ChannelState> && sizeof(ChannelState) % (2 * sizeof(V2)) == 0,
+      "ChannelState holds doubles only (each is summed), a multiple of four of them");
+  constexpr std::size_t kPairs = sizeof(ch_) / sizeof(V2);
+  const auto* p = static_cast<const unsigned char*>(__builtin_assume_aligned(ch_.data(), 16));
+  V2 a = {}, b = {};
+#pragma GCC unroll 64
+  for (std::size_t i = 0; i < kPairs; i += 2) {
+    V2 u, v;
+    std::memcpy(&u, p + i * sizeof(V2), sizeof(V2));
+    std::memcpy(&v, p + (i + 1) * sizeof(V2), sizeof(V2));
+    a += u;
+    b += v;
   }
-  return std::isfinite(acc);
+  const V2 t = a + b;
+  const double o = (out_.w_S[0] + out_.w_S[1]) + (out_.w_S[2] + out_.w_S_dot[0]) +
+                   ((out_.w_S_dot[1] + out_.w_S_dot[2]) + (out_.f_p[0] + out_.f_p[1])) +
+                   out_.f_p[2];
+  return std::isfinite((t[0] + t[1]) + o);
 }
 
 template <std::size_t c>

@@ -22,7 +22,8 @@ struct WashoutInput {
   Vec3 w_AA = Vec3::Zero();           // rad/s: body rates p, q, r
 };
 
-// Integration states of one channel pair (translation axis c, its rotation axis).
+// Integration states of one channel pair (translation axis c, its rotation axis). Doubles only:
+// WashoutFilter::state_finite() sums the three pairs' states as one array.
 struct ChannelState {
   double xi = 0;                  // heave pre-filter integrator (heave only)
   double S = 0, Sd = 0, Sdd = 0;  // m, m/s, m/s^2: inertial position of the SRP on this axis
@@ -94,7 +95,7 @@ class WashoutFilter {
 
   WashoutParams params_;
   Vec3 r_p_;
-  std::array<ChannelState, kNumPairs> ch_{};
+  alignas(16) std::array<ChannelState, kNumPairs> ch_{};  // 16: state_finite() sums it in pairs
   WashoutOutput out_;
   EulerTrig trig_{Vec3::Zero()};  // of out_.beta: formed at the end of a pass, used by the next
   RotationIS rot_{trig_};         // L_IS of trig_, shared the same way
