@@ -20,12 +20,14 @@ const Geometry& geometry() {
   return g;
 }
 
-std::vector<Pose> trajectory(std::size_t n) {
+std::vector<Pose> trajectory(std::size_t n, double amplitude = 1) {
   std::vector<Pose> v(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * 0.002;
-    v[k].S = Vec3(0.15 * std::sin(0.7 * t), 0.12 * std::sin(1.1 * t), 0.1 * std::sin(0.5 * t));
-    v[k].beta = Vec3(0.2 * std::sin(0.9 * t), 0.15 * std::sin(0.6 * t), 0.2 * std::sin(0.3 * t));
+    v[k].S = amplitude *
+             Vec3(0.15 * std::sin(0.7 * t), 0.12 * std::sin(1.1 * t), 0.1 * std::sin(0.5 * t));
+    v[k].beta = amplitude *
+                Vec3(0.2 * std::sin(0.9 * t), 0.15 * std::sin(0.6 * t), 0.2 * std::sin(0.3 * t));
   }
   return v;
 }
@@ -39,6 +41,23 @@ void inverse_kinematics_with_limiting(benchmark::State& state) {
     const Lengths raw = inverse_kinematics(geometry(), poses[k++ & 4095]);
     benchmark::DoNotOptimize(lim.step(raw, 0.002));
   }
+}
+
+// The limiting alone, of the lengths of the trajectory at an amplitude in percent: at 100 most
+// steps have a length in the soft zone (the counter soft: the share of such steps), at 50 few.
+void limiting(benchmark::State& state) {
+  std::vector<Lengths> lengths;
+  for (const Pose& p : trajectory(4096, static_cast<double>(state.range(0)) / 100))
+    lengths.push_back(inverse_kinematics(geometry(), p));
+  ActuatorLimiter lim(geometry());
+  std::size_t k = 0;
+  double soft = 0;
+  for (auto _ : state) {
+    const ActuatorCommand& c = lim.step(lengths[k++ & 4095], 0.002);
+    soft += c.soft_mask != 0;
+    benchmark::DoNotOptimize(c);
+  }
+  state.counters["soft"] = soft / static_cast<double>(state.iterations());
 }
 
 // Forward kinematics along a trajectory (from the previous pose, as at loop rate) and from
@@ -88,5 +107,6 @@ void cue_path(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(inverse_kinematics_with_limiting);
+BENCHMARK(limiting)->Arg(100)->Arg(50)->ArgNames({"amplitude"});
 BENCHMARK(cue_path);
 BENCHMARK(forward_kinematics)->Arg(0)->Arg(1)->ArgNames({"from_neutral"});
