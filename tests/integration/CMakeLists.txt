@@ -27,8 +27,11 @@ integration_test(test_suite)
 integration_test(test_supervisory)
 integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # Each of these load tests sets its own load (two CPU hogs, or readers killed): never two at a
-# time, which would be four hogs and two real-time suites on two cores.
+# time, which would be four hogs and two real-time suites on two cores. The computers' tests
+# (the suite in network namespaces) take the same lock: with the hogs test beside one, a
+# SCHED_FIFO 70 thread on each CPU was held up 99 to 100 ms three times in 20 s, and CI saw
+# both tests' bases fault at the same moment.
 integration_test(test_realtime LOCK realtime_load)
-integration_test(test_computers)
+integration_test(test_computers LOCK realtime_load)
 integration_test(test_security)
 integration_test(test_deploy TIMEOUT 120)

@@ -4,15 +4,24 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
+#include <thread>
+#include <vector>
 
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/service/child_process.hpp"
@@ -31,6 +40,79 @@ inline std::map<int, std::string> thread_files(pid_t pid, const std::string& nam
     out[tid] = std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   }
   return out;
+}
+
+// How late the machine itself runs a thread: one thread pinned to each CPU at SCHED_FIFO 70,
+// above every motioncue thread (the servo loop is 60), wakes every 2 ms and keeps its longest
+// lateness. Nothing a motioncue process does can hold it up; the hypervisor not running a
+// virtual CPU, or the kernel not preempting, can (99 to 103 ms at a time on this CI machine,
+// under the hogs test's load; see README "Real time"). Without SCHED_FIFO it measures nothing.
+class MachineStallWatch {
+ public:
+  MachineStallWatch() {
+    if (!service::realtime_permitted()) return;
+    const long cpus = ::sysconf(_SC_NPROCESSORS_ONLN);
+    for (long cpu = 0; cpu < cpus; ++cpu) threads_.emplace_back([this, cpu] { watch(cpu); });
+  }
+  ~MachineStallWatch() {
+    stop_ = true;
+    for (std::thread& t : threads_) t.join();
+  }
+  MachineStallWatch(const MachineStallWatch&) = delete;
+  MachineStallWatch& operator=(const MachineStallWatch&) = delete;
+
+  std::chrono::milliseconds longest() const {
+    return std::chrono::milliseconds(longest_ns_.load() / 1'000'000);
+  }
+  // A stall the base's 50 ms watchdog may see, less the 10 ms a run's own timing may add.
+  bool stalled() const { return longest() >= std::chrono::milliseconds(40); }
+
+ private:
+  void watch(long cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(static_cast<int>(cpu), &set);
+    sched_param sp{};
+    sp.sched_priority = 70;
+    if (::pthread_setaffinity_np(::pthread_self(), sizeof set, &set) != 0 ||
+        ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) != 0)
+      return;
+    constexpr std::int64_t kPeriod = 2'000'000;
+    const auto ns = [] {
+      timespec t{};
+      ::clock_gettime(CLOCK_MONOTONIC, &t);
+      return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec;
+    };
+    std::int64_t due = ns();
+    while (!stop_) {
+      due += kPeriod;
+      const timespec at{static_cast<time_t>(due / 1'000'000'000), due % 1'000'000'000};
+      ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr);
+      const std::int64_t now = ns(), late = now - due;
+      std::int64_t seen = longest_ns_.load();
+      while (late > seen && !longest_ns_.compare_exchange_weak(seen, late)) {
+      }
+      if (late > kPeriod) due = now;  // late: from now on, not a burst of catching up
+    }
+  }
+  std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> longest_ns_{0};
+  std::vector<std::thread> threads_;
+};
+
+// Runs `attempt` (a timed run that returns whether it held) again while a run that did not hold
+// coincided with a stall of the machine itself (MachineStallWatch), up to `tries` runs: a stall
+// no software could survive is not the software's failure, and the run that counts is one the
+// machine let run. Returns the watch's longest stall in the last run, for the report.
+template <typename Attempt>
+std::chrono::milliseconds run_unless_machine_stalled(Attempt&& attempt, int tries = 3) {
+  for (int run = 1;; ++run) {
+    MachineStallWatch machine;
+    const bool held = attempt(run);
+    if (held || !machine.stalled() || run == tries) return machine.longest();
+    std::printf("run %d did not hold, and the machine itself stalled %lld ms during it: again\n",
+                run, static_cast<long long>(machine.longest().count()));
+  }
 }
 
 // The options of a test's own participant (loopback UDP, the shipped QoS profiles).

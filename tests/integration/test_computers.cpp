@@ -168,9 +168,30 @@ Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seco
   return r;
 }
 
-void expect_flowing(const Recorded& r, const Suite& s) {
-  // 14 s at 500 Hz, less discovery and start-up; engaged for the last 10 s or so.
-  EXPECT_GT(r.motion, 3000u) << "aircraft motion did not reach the instructor; logs in " << s.dir();
+bool flowing(const Recorded& r) {
+  return r.motion > 3000 && r.pose > 3000 && r.command > 3000 && r.engaged_states > 500;
+}
+
+// Three new computers (with or without multicast), the track flown across them for 14 s, and
+// what reached the instructor's recorder: 14 s at 500 Hz, less discovery and start-up, engaged
+// for the last 10 s or so. `server_script` (of the run's directory) starts before the host's
+// services. A run that did not flow while the machine itself stalled is flown again.
+void expect_flowing(bool multicast, const std::string& name, const std::string& discovery,
+                    const std::function<std::string(const std::string&)>& server_script = {}) {
+  Recorded r;
+  std::string dir;
+  run_unless_machine_stalled([&](int run) {
+    Computers pcs(multicast);
+    if (!pcs.ok()) {
+      ADD_FAILURE() << pcs.error();
+      return true;
+    }
+    Suite s(43, name + std::to_string(run));
+    dir = s.dir();
+    r = fly(s, pcs, discovery, 14, server_script ? server_script(s.dir()) : std::string());
+    return flowing(r);
+  });
+  EXPECT_GT(r.motion, 3000u) << "aircraft motion did not reach the instructor; logs in " << dir;
   EXPECT_GT(r.pose, 3000u) << "the washout's poses did not";
   EXPECT_GT(r.command, 3000u) << "the actuator commands did not";
   EXPECT_GT(r.engaged_states, 500u) << "the base did not engage and follow";
@@ -178,10 +199,7 @@ void expect_flowing(const Recorded& r, const Suite& s) {
 
 TEST(Computers, TheSuiteRunsAcrossThreeComputersWithMulticast) {
   REQUIRE_ROOT();
-  Computers pcs(true);
-  ASSERT_TRUE(pcs.ok()) << pcs.error();
-  Suite s(43, "computers_multicast");
-  expect_flowing(fly(s, pcs, "", 14), s);
+  expect_flowing(true, "computers_multicast", "");
 }
 
 TEST(Computers, WithoutMulticastNothingFlowsUnlessDiscoveryIsConfigured) {
@@ -201,24 +219,19 @@ TEST(Computers, WithoutMulticastNothingFlowsUnlessDiscoveryIsConfigured) {
 
 TEST(Computers, WithoutMulticastThePeersOptionConnectsThem) {
   REQUIRE_ROOT();
-  Computers pcs(false);
-  ASSERT_TRUE(pcs.ok()) << pcs.error();
-  Suite s(43, "computers_peers");
   const std::string peers = std::string("--peers ") + Computers::kAddress[0] + "," +
                             Computers::kAddress[1] + "," + Computers::kAddress[2];
-  expect_flowing(fly(s, pcs, peers, 14), s);
+  expect_flowing(false, "computers_peers", peers);
 }
 
 TEST(Computers, WithoutMulticastADiscoveryServerConnectsThem) {
   REQUIRE_ROOT();
-  Computers pcs(false);
-  ASSERT_TRUE(pcs.ok()) << pcs.error();
-  Suite s(43, "computers_server");
   const std::string server = std::string(Computers::kAddress[0]) + ":11811";
-  expect_flowing(fly(s, pcs, "--discovery-server " + server, 14,
-                     "fast-discovery-server -i 0 -l " + std::string(Computers::kAddress[0]) +
-                         " -p 11811 > " + s.dir() + "/server.log 2>&1 & "),
-                 s);
+  expect_flowing(false, "computers_server", "--discovery-server " + server,
+                 [](const std::string& dir) {
+                   return "fast-discovery-server -i 0 -l " + std::string(Computers::kAddress[0]) +
+                          " -p 11811 > " + dir + "/server.log 2>&1 & ";
+                 });
 }
 
 // The motion computer's cable pulled for 3 s while the base is engaged: the base faults and

@@ -109,6 +109,14 @@ void start_realtime_chain(Suite& s) {
   s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat", "--realtime"});
 }
 
+// The chain started and the base following it (500 commands taken), or a failure said.
+bool start_followed_chain(Suite& s, PlatformWatch& watch) {
+  start_realtime_chain(s);
+  if (watch.wait_following(500, std::chrono::seconds(40))) return true;
+  ADD_FAILURE() << "the chain never ran";
+  return false;
+}
+
 #define REQUIRE_REALTIME()                                                              \
   if (!service::realtime_permitted())                                                   \
   GTEST_SKIP() << "needs SCHED_FIFO (root or RLIMIT_RTPRIO): the loop services cannot " \
@@ -167,22 +175,49 @@ TEST(RealTime, AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads) {
   }
 }
 
+// The watch that tells a machine's stall from the software's: a thread above it (SCHED_FIFO 80)
+// holding CPU 0 for 15 ms is seen as at least that late. (15 ms: under the base's watchdog, so a
+// parallel test's base does not fault for it.)
+TEST(RealTime, TheMachineStallWatchSeesACpuHeldAboveIt) {
+  REQUIRE_REALTIME();
+  MachineStallWatch machine;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // its threads are running
+  std::thread hold([] {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(0, &set);
+    sched_param sp{};
+    sp.sched_priority = 80;
+    ASSERT_EQ(::pthread_setaffinity_np(::pthread_self(), sizeof set, &set), 0);
+    ASSERT_EQ(::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp), 0);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(15);
+    while (std::chrono::steady_clock::now() < end) {
+    }
+  });
+  hold.join();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GE(machine.longest().count(), 12) << "ms: the watch did not see CPU 0 held";
+}
+
 // Issue 10's load: two CPU hogs at normal priority on the 2-core machine while the suite runs
 // at --realtime. The base stays engaged, with no fault, no clip and no stall of its commands.
 TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
   REQUIRE_REALTIME();
-  Suite s(41, "hogs");
-  PlatformWatch watch(41);
-  start_realtime_chain(s);
-  ASSERT_TRUE(watch.wait_following(500, std::chrono::seconds(40))) << "the chain never ran";
-  for (int i = 0; i < 2; ++i) s.start_program({"/bin/sh", "-c", "while :; do :; done"}, "hog");
-  watch.restart();
-  std::this_thread::sleep_for(std::chrono::seconds(20));
-  const auto sum = watch.summary();
+  PlatformWatch::Summary sum{};
+  const auto stall = run_unless_machine_stalled([&](int run) {
+    Suite s(41, "hogs" + std::to_string(run));
+    PlatformWatch watch(41);
+    if (!start_followed_chain(s, watch)) return true;
+    for (int i = 0; i < 2; ++i) s.start_program({"/bin/sh", "-c", "while :; do :; done"}, "hog");
+    watch.restart();
+    std::this_thread::sleep_for(std::chrono::seconds(20));
+    sum = watch.summary();
+    return sum.new_faults == 0 && sum.left_engaged == 0 && sum.max_gap_ticks < 40;
+  });
   std::printf(
       "two hogs, 20 s: %llu states, longest gap between commands %llu ticks (%llu since the "
-      "platform started)\n",
-      sum.states, sum.max_gap_ticks, sum.gap_max_total);
+      "platform started); the machine itself at most %lld ms late\n",
+      sum.states, sum.max_gap_ticks, sum.gap_max_total, static_cast<long long>(stall.count()));
   EXPECT_GT(sum.states, 4000u);  // 250 Hz: the state stream itself kept up
   EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
   EXPECT_EQ(sum.left_engaged, 0u);
@@ -199,40 +234,49 @@ TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
 // killed holding it would keep for a second), so the base never notices: no fault, no stall.
 TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   REQUIRE_REALTIME();
-  Suite s(42, "killreaders");
-  PlatformWatch watch(42);
-  start_realtime_chain(s);
-  ASSERT_TRUE(watch.wait_following(500, std::chrono::seconds(40))) << "the chain never ran";
-  watch.restart();
-  std::mt19937 rng(42);
-  std::vector<std::int64_t> starts, kills;
-  for (int round = 0; round < 8; ++round) {
-    starts.push_back(bus::monotonic_ns());
-    Child& r = s.start("record", {"--out", s.dir() + "/rec" + std::to_string(round)});
-    ASSERT_TRUE(r.wait_for("motioncue-record: ready", std::chrono::seconds(20))) << r.output();
-    std::this_thread::sleep_for(std::chrono::milliseconds(300 + rng() % 1000));
-    kills.push_back(bus::monotonic_ns());
-    r.kill9();
-    // Past the dead reader's lease (2 s) before the next one joins: each kill judged alone.
-    std::this_thread::sleep_for(std::chrono::milliseconds(2600));
-  }
-  const auto sum = watch.summary();
-  // Judged after each kill, until the dead reader's lease (2 s) is over; a reader joining (its
-  // discovery) is measured and reported apart.
+  PlatformWatch::Summary sum{};
   unsigned long long after_kill = 0, after_start = 0;
-  for (std::int64_t k : kills) {
-    after_kill = std::max(after_kill, watch.max_gap_within(k, 2'500'000'000));
-    for (const auto& g : watch.gaps())  // where the long ones fall
-      if (g.first >= k && g.first <= k + 2'500'000'000 && g.second > 4)
-        std::printf("  gap of %llu ticks %.3f s after a kill\n", g.second,
-                    static_cast<double>(g.first - k) / 1e9);
-  }
-  for (std::size_t i = 0; i < starts.size(); ++i)
-    after_start = std::max(after_start, watch.max_gap_within(starts[i], kills[i] - starts[i]));
+  const auto stall = run_unless_machine_stalled([&](int run) {
+    Suite s(42, "killreaders" + std::to_string(run));
+    PlatformWatch watch(42);
+    if (!start_followed_chain(s, watch)) return true;
+    watch.restart();
+    std::mt19937 rng(42);
+    std::vector<std::int64_t> starts, kills;
+    for (int round = 0; round < 8; ++round) {
+      starts.push_back(bus::monotonic_ns());
+      Child& r = s.start("record", {"--out", s.dir() + "/rec" + std::to_string(round)});
+      if (!r.wait_for("motioncue-record: ready", std::chrono::seconds(20))) {
+        ADD_FAILURE() << r.output();
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(300 + rng() % 1000));
+      kills.push_back(bus::monotonic_ns());
+      r.kill9();
+      // Past the dead reader's lease (2 s) before the next one joins: each kill judged alone.
+      std::this_thread::sleep_for(std::chrono::milliseconds(2600));
+    }
+    sum = watch.summary();
+    // Judged after each kill, until the dead reader's lease (2 s) is over; a reader joining
+    // (its discovery) is measured and reported apart.
+    after_kill = after_start = 0;
+    for (std::int64_t k : kills) {
+      after_kill = std::max(after_kill, watch.max_gap_within(k, 2'500'000'000));
+      for (const auto& g : watch.gaps())  // where the long ones fall
+        if (g.first >= k && g.first <= k + 2'500'000'000 && g.second > 4)
+          std::printf("  gap of %llu ticks %.3f s after a kill\n", g.second,
+                      static_cast<double>(g.first - k) / 1e9);
+    }
+    for (std::size_t i = 0; i < starts.size(); ++i)
+      after_start = std::max(after_start, watch.max_gap_within(starts[i], kills[i] - starts[i]));
+    return sum.new_faults == 0 && sum.left_engaged == 0 && after_kill < 40;
+  });
   std::printf(
       "8 readers killed: %llu states, longest gap between commands %llu ticks (after a kill "
-      "%llu, as a reader joined %llu; %llu since the platform started)\n",
-      sum.states, sum.max_gap_ticks, after_kill, after_start, sum.gap_max_total);
+      "%llu, as a reader joined %llu; %llu since the platform started); the machine itself at "
+      "most %lld ms late\n",
+      sum.states, sum.max_gap_ticks, after_kill, after_start, sum.gap_max_total,
+      static_cast<long long>(stall.count()));
   EXPECT_EQ(sum.new_faults, 0u) << sum.fault;
   EXPECT_EQ(sum.left_engaged, 0u);
   // Never a hold-up the base's watchdog (50 ms) could see: data sharing's dead-reader lock held
