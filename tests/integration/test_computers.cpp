@@ -168,14 +168,17 @@ Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seco
   return r;
 }
 
+// 14 s at 500 Hz, less discovery and start-up; engaged for the last 10 s or so.
+constexpr std::size_t kFlowingSamples = 3000, kEngagedStates = 500;
+
 bool flowing(const Recorded& r) {
-  return r.motion > 3000 && r.pose > 3000 && r.command > 3000 && r.engaged_states > 500;
+  return r.motion > kFlowingSamples && r.pose > kFlowingSamples && r.command > kFlowingSamples &&
+         r.engaged_states > kEngagedStates;
 }
 
 // Three new computers (with or without multicast), the track flown across them for 14 s, and
-// what reached the instructor's recorder: 14 s at 500 Hz, less discovery and start-up, engaged
-// for the last 10 s or so. `server_script` (of the run's directory) starts before the host's
-// services. A run that did not flow while the machine itself stalled is flown again.
+// what reached the instructor's recorder. `server_script` (of the run's directory) starts before
+// the host's services. A run that did not flow while the machine itself stalled is flown again.
 void expect_flowing(bool multicast, const std::string& name, const std::string& discovery,
                     const std::function<std::string(const std::string&)>& server_script = {}) {
   Recorded r;
@@ -191,10 +194,11 @@ void expect_flowing(bool multicast, const std::string& name, const std::string& 
     r = fly(s, pcs, discovery, 14, server_script ? server_script(s.dir()) : std::string());
     return flowing(r);
   });
-  EXPECT_GT(r.motion, 3000u) << "aircraft motion did not reach the instructor; logs in " << dir;
-  EXPECT_GT(r.pose, 3000u) << "the washout's poses did not";
-  EXPECT_GT(r.command, 3000u) << "the actuator commands did not";
-  EXPECT_GT(r.engaged_states, 500u) << "the base did not engage and follow";
+  EXPECT_GT(r.motion, kFlowingSamples)
+      << "aircraft motion did not reach the instructor; logs in " << dir;
+  EXPECT_GT(r.pose, kFlowingSamples) << "the washout's poses did not";
+  EXPECT_GT(r.command, kFlowingSamples) << "the actuator commands did not";
+  EXPECT_GT(r.engaged_states, kEngagedStates) << "the base did not engage and follow";
 }
 
 TEST(Computers, TheSuiteRunsAcrossThreeComputersWithMulticast) {

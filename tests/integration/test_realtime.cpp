@@ -109,6 +109,10 @@ void start_realtime_chain(Suite& s) {
   s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat", "--realtime"});
 }
 
+// The longest gap between two commands the platform took (servo ticks, 2 at 500 Hz) that the
+// load tests allow: 40 ms, under the base's 50 ms watchdog.
+constexpr unsigned long long kMaxGapTicks = 40;
+
 // The chain started and the base following it (500 commands taken), or a failure said.
 bool start_followed_chain(Suite& s, PlatformWatch& watch) {
   start_realtime_chain(s);
@@ -212,7 +216,7 @@ TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
     watch.restart();
     std::this_thread::sleep_for(std::chrono::seconds(20));
     sum = watch.summary();
-    return sum.new_faults == 0 && sum.left_engaged == 0 && sum.max_gap_ticks < 40;
+    return sum.new_faults == 0 && sum.left_engaged == 0 && sum.max_gap_ticks < kMaxGapTicks;
   });
   std::printf(
       "two hogs, 20 s: %llu states, longest gap between commands %llu ticks (%llu since the "
@@ -226,7 +230,7 @@ TEST(RealTime, TwoCpuHogsDoNotFaultTheBase) {
   // ticks between two commands it took (2 at 500 Hz): 4 (two periods) was measured with the
   // hogs; "at most two periods" is reported, not asserted, because a bare SCHED_FIFO loop on
   // this virtual machine already wakes up to 5.4 ms late (see issue 10's note).
-  EXPECT_LT(sum.max_gap_ticks, 40u);
+  EXPECT_LT(sum.max_gap_ticks, kMaxGapTicks);
 }
 
 // Readers of every stream (recorders) killed with -9 at random moments, and started again: no
@@ -269,7 +273,7 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
     }
     for (std::size_t i = 0; i < starts.size(); ++i)
       after_start = std::max(after_start, watch.max_gap_within(starts[i], kills[i] - starts[i]));
-    return sum.new_faults == 0 && sum.left_engaged == 0 && after_kill < 40;
+    return sum.new_faults == 0 && sum.left_engaged == 0 && after_kill < kMaxGapTicks;
   });
   std::printf(
       "8 readers killed: %llu states, longest gap between commands %llu ticks (after a kill "
@@ -286,7 +290,7 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
   // that once reached this bound came from real-time services of a parallel test starting up at
   // SCHED_FIFO 45: perf sched showed this chain's washout runnable for 17 ms behind them. Services
   // now start at normal priority; see AServiceStartsUpAtNormalPriorityAndRaisesOnlyItsDdsThreads.)
-  EXPECT_LT(after_kill, 40u);
+  EXPECT_LT(after_kill, kMaxGapTicks);
 }
 
 }  // namespace
