@@ -5,7 +5,7 @@ add_subdirectory(offline)
 
 function(motioncue_service name dir)
   add_executable(${name} ${dir}/main.cpp)
-  target_link_libraries(${name} PRIVATE motioncue_service motioncue_warnings ${ARGN})
+  target_link_libraries(${name} PRIVATE motioncue_service motioncue_files motioncue_warnings ${ARGN})
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 

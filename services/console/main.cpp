@@ -20,7 +20,13 @@
 //
 // For scripts: status, list, get NAME, set NAME VALUE, load FILE, store FILE [--force], engage,
 // park, estop, reset, freeze, resume, scenario NAME|FILE, history. Exit 0 done, 1 refused or
-// failed (with the reason), 2 bad usage, 3 no answer, 4 cancelled.
+// failed (with the reason), 2 bad usage, 3 not confirmed (no answer from the service's own writer,
+// or, for a motion command, its state does not show it carried out), 4 cancelled.
+//
+// Each state is believed from one writer (follow::SingleWriter): a second writer, a counter gone
+// back or a writer without the service's identity (--security) raises an alarm naming it, and a
+// silent platform's mode shows as unknown. A command is written once the service's own reader of
+// the command topic is matched, and its answer counts only from that service's state.
 #include <pwd.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
@@ -45,6 +51,7 @@
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/files/quote.hpp"
+#include "motioncue/follow/single_writer.hpp"
 #include "motioncue/platform/motion_base.hpp"
 #include "motioncue/service/console_text.hpp"
 #include "motioncue/service/convert.hpp"
@@ -57,6 +64,9 @@ namespace {
 
 constexpr const char* kName = "motioncue-console";
 constexpr double kStaleS = 2.0;  // a source silent this long shows its age
+// A command is confirmed no sooner than this after its service's writer was first followed and
+// after the last writer of its state matched or left (ns): long enough to see a second writer.
+constexpr std::int64_t kObserveNs = 500'000'000;
 
 // Ctrl-C in the interactive console: cancels what is pending (never quits, never stops the
 // motion by itself). SIGWINCH: the bar is fitted anew.
@@ -94,8 +104,10 @@ std::int64_t wall_now_ns() {
 }
 
 using Clock = std::chrono::steady_clock;
+using eprosima::fastdds::dds::SampleInfo;
 
 // Everything the console shows, refreshed from DDS by poll(), with when each source last spoke.
+// Each state is believed from one writer only (follow::SingleWriter): the service's own.
 struct View {
   msg::ParamTargets targets;
   msg::ParamStatus status;
@@ -105,8 +117,16 @@ struct View {
   bool have_targets = false, have_status = false, have_supervisor = false, have_platform = false,
        have_phase = false;
   Clock::time_point status_at, supervisor_at, platform_at, phase_at;
+  // The writer each state was believed from (an answer counts only from the writer a command
+  // was sent to), and whether that writer left (its DDS match ended).
+  follow::WriterId platform_writer{}, supervisor_writer{}, phase_writer{};
+  bool platform_gone = false;
   // The services this console has no DDS match with (but the platform: NO PLATFORM says it).
   std::string unseen;
+  // Alarms about the writers themselves (a second writer, a counter gone back, an untrusted or
+  // a new writer), counted, with the latest one's text.
+  std::uint64_t writer_alarms = 0;
+  std::string writer_alarm;
 };
 
 // Seconds since `at`, or 0 when younger than kStaleS.
@@ -119,15 +139,60 @@ std::string age_text(double s) {
   return std::to_string(static_cast<long>(s)) + " s";
 }
 
+// A state topic the console believes from one writer: who follows whom, the role whose identity
+// that writer must hold under --security, and the reader. The reader hands every sample over as
+// it arrives (a listener): a reader taking at its own pace from a history of one would see only
+// the newest of two interleaving writers, and might never see the second.
+template <class T, class PubSubType>
+struct Followed {
+  using OnSample = typename bus::Reader<T, PubSubType>::OnSampleInfo;
+  Followed(bus::Participant& p, const char* topic, const std::string& profile, const char* role_,
+           const char* what_, OnSample on_sample)
+      : role(role_), what(what_), reader(p, topic, profile, std::move(on_sample)) {}
+  follow::SingleWriter follower{static_cast<std::int64_t>(kStaleS * 1e9)};
+  const char* role;                   // the security role that owns the topic ("platform")
+  const char* what;                   // for alarms ("PlatformState")
+  bus::Reader<T, PubSubType> reader;  // last: its callbacks use the members above
+};
+
 class Station {
  public:
   explicit Station(const cli::Args& args)
       : part_(service::participant_options(args, kName)),
-        targets_(part_, bus::topic::kParamTargets, "state"),
-        status_(part_, bus::topic::kParamStatus, "state"),
-        supervisor_(part_, bus::topic::kSupervisorStatus, "state"),
-        platform_(part_, bus::topic::kPlatformState, part_.stream_profile()),
-        phase_(part_, bus::topic::kFlightPhase, "state"),
+        targets_(part_, bus::topic::kParamTargets, "state", "supervisor", "ParamTargets",
+                 [this](const msg::ParamTargets& t, const SampleInfo& i) {
+                   arrive(targets_, t, i, [&] { view_.targets = t, view_.have_targets = true; });
+                 }),
+        status_(part_, bus::topic::kParamStatus, "state", "washout", "ParamStatus",
+                [this](const msg::ParamStatus& t, const SampleInfo& i) {
+                  arrive(status_, t, i, [&] {
+                    view_.status = t, view_.have_status = true, view_.status_at = Clock::now();
+                  });
+                }),
+        supervisor_(part_, bus::topic::kSupervisorStatus, "state", "supervisor", "SupervisorStatus",
+                    [this](const msg::SupervisorStatus& t, const SampleInfo& i) {
+                      arrive(supervisor_, t, i, [&] {
+                        view_.supervisor = t, view_.have_supervisor = true;
+                        view_.supervisor_at = Clock::now();
+                        view_.supervisor_writer = supervisor_.follower.followed();
+                      });
+                    }),
+        platform_(part_, bus::topic::kPlatformState, part_.stream_profile(), "platform",
+                  "PlatformState",
+                  [this](const msg::PlatformState& t, const SampleInfo& i) {
+                    arrive(platform_, t, i, [&] {
+                      view_.platform = t, view_.have_platform = true;
+                      view_.platform_at = Clock::now();
+                      view_.platform_writer = platform_.follower.followed();
+                    });
+                  }),
+        phase_(part_, bus::topic::kFlightPhase, "state", "flight", "FlightPhase",
+               [this](const msg::FlightPhase& t, const SampleInfo& i) {
+                 arrive(phase_, t, i, [&] {
+                   view_.phase = t, view_.have_phase = true, view_.phase_at = Clock::now();
+                   view_.phase_writer = phase_.follower.followed();
+                 });
+               }),
         requests_(part_, bus::topic::kParamRequest, "command"),
         motion_(part_, bus::topic::kMotionCommand, "command"),
         flight_(part_, bus::topic::kFlightCommand, "command"),
@@ -135,26 +200,23 @@ class Station {
     // Ids unique across console runs: wall-clock microseconds.
     next_id_ = static_cast<unsigned long long>(wall_now_ns() / 1000);
   }
+  ~Station() {  // no callback runs into a half-destroyed station
+    targets_.reader.stop(), status_.reader.stop(), supervisor_.reader.stop();
+    platform_.reader.stop(), phase_.reader.stop();
+  }
 
+  // What the samples do not say: the followed writers that left, and who cannot be seen.
   void poll() {
     std::lock_guard<std::mutex> lk(m_);
-    const auto now = Clock::now();
-    msg::ParamTargets t;
-    while (targets_.take(t)) view_.targets = t, view_.have_targets = true;
-    msg::ParamStatus s;
-    while (status_.take(s)) view_.status = s, view_.have_status = true, view_.status_at = now;
-    msg::SupervisorStatus ss;
-    while (supervisor_.take(ss))
-      view_.supervisor = ss, view_.have_supervisor = true, view_.supervisor_at = now;
-    msg::PlatformState ps;
-    while (platform_.take(ps))
-      view_.platform = ps, view_.have_platform = true, view_.platform_at = now;
-    msg::FlightPhase f;
-    while (phase_.take(f)) view_.phase = f, view_.have_phase = true, view_.phase_at = now;
+    lost(targets_), lost(status_), lost(supervisor_), lost(platform_), lost(phase_);
+    view_.platform_gone = platform_.follower.following() &&
+                          platform_.follower.silent(bus::monotonic_ns()) &&
+                          !platform_.reader.writer_matched(platform_.follower.followed());
     view_.unseen.clear();
-    for (const auto& [who, matched] : {std::pair<const char*, int>{"flight", phase_.matched()},
-                                       {"washout", status_.matched()},
-                                       {"supervisor", supervisor_.matched()}})
+    for (const auto& [who, matched] :
+         {std::pair<const char*, int>{"flight", phase_.reader.matched()},
+          {"washout", status_.reader.matched()},
+          {"supervisor", supervisor_.reader.matched()}})
       if (matched == 0) view_.unseen += (view_.unseen.empty() ? "" : ", ") + std::string(who);
   }
   View view() {
@@ -173,19 +235,25 @@ class Station {
     } while (Clock::now() < end);
     return false;
   }
-  // How long the last command's acknowledgement took from its write, ms (polled every ms).
+  // How long the last command's acknowledgement took from its first write, ms (polled every
+  // ms), and how many times it was written.
   double last_ack_ms() const { return last_ack_ms_; }
+  int last_writes() const { return last_writes_; }
   // Said when an answer is slow in coming (the interactive console shows it).
   void on_waiting(std::function<void(const std::string&)> f) { waiting_ = std::move(f); }
 
-  // A parameter request, acked by the supervisor: 0 applied, 1 refused, 3 no answer, 4 cancelled.
+  // A parameter request, answered by the supervisor: 0 applied, 1 refused, 3 not confirmed, 4
+  // cancelled.
   int request(msg::ParamRequest r, std::string* reason) {
-    return send_acked(requests_, r, "supervisor", reason, [](const View& v, unsigned long long id) {
-      return v.have_supervisor && v.supervisor.last_request_id() == id
-                 ? std::optional<std::pair<bool, std::string>>(
-                       {v.supervisor.last_request_accepted(), v.supervisor.last_request_reason()})
-                 : std::nullopt;
-    });
+    return send_confirmed(
+        requests_, r, supervisor_, "supervisor", reason,
+        [](const View& v, const follow::WriterId& to, unsigned long long id) {
+          return v.have_supervisor && v.supervisor_writer == to &&
+                         v.supervisor.last_request_id() == id
+                     ? std::optional<Answer>({v.supervisor.last_request_accepted(), true,
+                                              v.supervisor.last_request_reason()})
+                     : std::nullopt;
+        });
   }
   // A flight command to the flight model (freeze, resume, scenario: a file on its computer or
   // a name in its configs/scenarios/).
@@ -193,83 +261,209 @@ class Station {
     msg::FlightCommand c;
     c.kind(kind);
     c.scenario(scenario);
-    return send_acked(flight_, c, "flight model", reason, [](const View& v, unsigned long long id) {
-      return v.have_phase && v.phase.last_command_id() == id
-                 ? std::optional<std::pair<bool, std::string>>(
-                       {v.phase.last_command_accepted(), v.phase.last_command_reason()})
-                 : std::nullopt;
-    });
+    return send_confirmed(
+        flight_, c, phase_, "flight model", reason,
+        [](const View& v, const follow::WriterId& to, unsigned long long id) {
+          return v.have_phase && v.phase_writer == to && v.phase.last_command_id() == id
+                     ? std::optional<Answer>(
+                           {v.phase.last_command_accepted(), true, v.phase.last_command_reason()})
+                     : std::nullopt;
+        });
   }
-  // A motion command to the platform directly.
+  // A motion command to the platform directly: done only when the platform's own state shows
+  // it carried it out.
   int motion(msg::MotionCommandKind kind, std::string* reason) {
     msg::MotionCommand c;
     c.kind(kind);
-    return send_acked(
-        motion_, c, "platform", reason,
-        [](const View& v, unsigned long long id) {
-          return v.have_platform && v.platform.last_motion_command_id() == id
-                     ? std::optional<std::pair<bool, std::string>>(
-                           {v.platform.last_motion_command_accepted(),
-                            service::text_of(v.platform.last_motion_command_reason())})
-                     : std::nullopt;
+    return send_confirmed(
+        motion_, c, platform_, "platform", reason,
+        [kind](const View& v, const follow::WriterId& to, unsigned long long id) {
+          if (!v.have_platform || v.platform_writer != to ||
+              v.platform.last_motion_command_id() != id)
+            return std::optional<Answer>();
+          return std::optional<Answer>({v.platform.last_motion_command_accepted(),
+                                        carried_out(kind, v.platform),
+                                        service::text_of(v.platform.last_motion_command_reason())});
         },
         /*resend=*/true);
   }
   const std::string& source() const { return source_; }
 
  private:
-  // Sends `m` with a fresh id to `who` and waits up to 5 s for its ack, found in the view by
-  // `ack`: 0 accepted, 1 refused (reason set), 3 no answer, 4 cancelled by Ctrl-C (before the
-  // write: nothing was sent; after it: the answer was not waited for). With `resend` (motion
-  // commands: the platform answers a repeat of a command it has carried out without carrying it
-  // out again), sends it again every 200 ms until it sees the answer: a write can reach only the
-  // readers matched so far, and a flood of other commands can overwrite the answer.
-  template <class W, class M, class Ack>
-  int send_acked(W& w, M& m, const std::string& who, std::string* reason, const Ack& ack,
-                 bool resend = false) {
+  // An answer from the writer the command went to: accepted or refused (with the reason), and
+  // whether the state shows the command carried out.
+  struct Answer {
+    bool accepted;
+    bool carried_out;
+    std::string reason;
+  };
+  // What the platform's state must show for an accepted motion command to be done: an emergency
+  // stop by its latch and a stopping mode, not by its id alone.
+  static bool carried_out(msg::MotionCommandKind kind, const msg::PlatformState& p) {
+    const auto mode = static_cast<platform::Mode>(p.mode());
+    const bool moving = mode == platform::Mode::kEngaging || mode == platform::Mode::kEngaged;
+    switch (kind) {
+      case msg::MotionCommandKind::EMERGENCY_STOP:
+        return p.emergency_stop() && !moving;
+      case msg::MotionCommandKind::PARK:
+        return !moving;
+      case msg::MotionCommandKind::ENGAGE:
+        return moving;
+      case msg::MotionCommandKind::RESET_FAULT:
+        return !p.emergency_stop() && mode != platform::Mode::kFault;
+      default:
+        return false;
+    }
+  }
+  static std::string not_shown(const View& v) {
+    return std::string("its state shows ") +
+           platform::mode_name(static_cast<platform::Mode>(v.platform.mode())) +
+           (v.platform.emergency_stop() ? " with the emergency stop latched"
+                                        : " without an emergency stop latched");
+  }
+
+  // On the reader's thread, for each sample: stored (store()) if the follower believes it; what
+  // the follower says of its writer raises an alarm.
+  template <class T, class PST, class Store>
+  void arrive(Followed<T, PST>& f, const T& sample, const SampleInfo& info, const Store& store) {
+    std::lock_guard<std::mutex> lk(m_);
+    const bool trusted = !part_.secure() || part_.sender_of(info) == f.role;
+    if (follow::believed(f.follower.offer(bus::writer_of(info), counter_of(sample),
+                                          bus::monotonic_ns(), trusted)))
+      store();
+    for (const follow::Event& e : f.follower.take_events()) writer_alarm(f, e, info);
+  }
+  template <class T, class PST>
+  void lost(Followed<T, PST>& f) {
+    if (f.follower.following() && !f.reader.writer_matched(f.follower.followed()))
+      f.follower.lost(f.follower.followed());
+  }
+  static std::uint64_t counter_of(const msg::PlatformState& p) { return p.tick(); }
+  template <class T>
+  static std::uint64_t counter_of(const T& t) {
+    return t.header().seq();
+  }
+  template <class T, class PST>
+  void writer_alarm(const Followed<T, PST>& f, const follow::Event& e,
+                    const eprosima::fastdds::dds::SampleInfo& info) {
+    const std::string w =
+        follow::writer_text(e.writer) +
+        (part_.secure() ? " (" + files::quoted(part_.sender_of(info), 48) + ")" : std::string());
+    const std::string what = f.what;
+    switch (e.kind) {
+      case follow::Event::kSecondWriter:
+        view_.writer_alarm = "a second " + what + " writer " + w + " (not believed)";
+        break;
+      case follow::Event::kBackwards:
+        view_.writer_alarm = what + " from " + w + " went back (refused)";
+        break;
+      case follow::Event::kUntrusted:
+        view_.writer_alarm = what + " from " + w + ", not the " + f.role + " (refused)";
+        break;
+      case follow::Event::kSwitched:
+        view_.writer_alarm = "a new " + what + " writer " + w + " (the one before fell silent)";
+        break;
+    }
+    ++view_.writer_alarms;
+  }
+
+  // Sends `m` with a fresh id to the service whose state `f` follows, and waits up to 5 s for
+  // that writer's answer: 0 accepted (and carried out), 1 refused (reason set), 3 not confirmed,
+  // 4 cancelled by Ctrl-C (before the write: nothing was sent; after it: not waited for). It
+  // writes only once that service's own reader of the command topic is matched (a write reaches
+  // only the readers matched so far: another reader matched first would take it alone). With
+  // `resend` (motion commands: the platform answers a repeat of a command it has carried out
+  // without carrying it out again), it writes again every 200 ms until it sees the answer.
+  template <class W, class M, class T, class PST, class Ack>
+  int send_confirmed(W& w, M& m, Followed<T, PST>& state, const std::string& who,
+                     std::string* reason, const Ack& ack, bool resend = false) {
+    const follow::SingleWriter& f = state.follower;
     m.id(++next_id_);
     m.source(source_);
-    if (!wait_match(w, who)) {
+    follow::WriterId to{};
+    if (!wait_target(w, f, who, &to)) {
       if (g_interrupted) return finish(reason, 4, "cancelled: nothing was sent");
       return finish(reason, 3, "no " + who + " to be seen (no DDS match in 10 s)");
     }
     const auto sent = Clock::now();
     const auto end = sent + std::chrono::seconds(5);
     const unsigned long long id = m.id();
-    std::optional<std::pair<bool, std::string>> answer;
+    std::optional<Answer> answer;
     bool told = false;
+    last_writes_ = 0;
+    // Done: the answer, and the state's writers known for kObserveNs with the followed one among
+    // them. A second writer that writes beside it meanwhile may be the one followed (a spoofer
+    // discovered before the service): then no answer confirms anything.
+    const auto done = [&](const View& v) {
+      answer = ack(v, to, id);
+      std::int64_t since = state.reader.last_match_change_ns();
+      {
+        std::lock_guard<std::mutex> lk(m_);
+        since = std::max(since, f.followed_since());
+      }
+      return answer && (!answer->accepted || answer->carried_out) &&
+             bus::monotonic_ns() - since >= kObserveNs;
+    };
+    bool finished = false;
     do {
-      w.write(m);
-      wait([&](const View& v) { return (answer = ack(v, id)).has_value(); },
-           resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(500),
-           std::chrono::milliseconds(1));
-      if (!answer && !told && waiting_) {
+      // Written again only while its answer is not in (an answer waits out the window alone).
+      if (last_writes_ == 0 || (resend && !(answer && (!answer->accepted || answer->carried_out))))
+        w.write(m), ++last_writes_;
+      finished =
+          wait(done, resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(500),
+               std::chrono::milliseconds(1));
+      if (!finished && !told && waiting_) {
         waiting_("  sent; waiting for the " + who + "'s answer (Ctrl-C stops waiting)\n");
         told = true;
       }
-    } while (!answer && !g_interrupted && Clock::now() < end);
-    if (!answer && g_interrupted)
+    } while (!finished && !g_interrupted && Clock::now() < end);
+    if (!finished && g_interrupted)
       return finish(reason, 4,
                     "cancelled: sent, but its answer was not waited for (it may be carried out)");
     if (!answer) return finish(reason, 3, "the " + who + " did not answer within 5 s");
+    if (const std::string two = contested(f); !two.empty())
+      return finish(reason, 3,
+                    "the answer came, but " + two + ": which is the " + who + " cannot be told");
+    if (!finished)
+      return finish(
+          reason, 3,
+          "the " + who + " accepted it, but in 5 s " + not_shown(view()) + " (not carried out)");
     last_ack_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
-    return finish(reason, answer->first ? 0 : 1, answer->second);
+    return finish(reason, answer->accepted ? 0 : 1, answer->reason);
   }
-  // Up to 10 s: discovery with DDS Security (an authentication handshake with each peer) on a
-  // busy computer took more than 5.
+  // Who writes the state beside the followed writer, if anyone does.
+  std::string contested(const follow::SingleWriter& f) {
+    std::lock_guard<std::mutex> lk(m_);
+    return f.contested(bus::monotonic_ns())
+               ? "another writer writes its state beside " + follow::writer_text(f.followed()) +
+                     " (" + view_.writer_alarm + ")"
+               : std::string();
+  }
+  // Up to 10 s for the service (the one writer of its state this console follows, live) and its
+  // reader of the command topic: discovery with DDS Security (an authentication handshake
+  // with each peer) on a busy computer took more than 5.
   template <class W>
-  bool wait_match(W& w, const std::string& who) {
+  bool wait_target(W& w, const follow::SingleWriter& f, const std::string& who,
+                   follow::WriterId* to) {
     const auto end = Clock::now() + std::chrono::seconds(10);
     bool told = false;
-    while (w.matched() < 1) {
+    while (true) {
+      poll();
+      {
+        std::lock_guard<std::mutex> lk(m_);
+        const std::int64_t now = bus::monotonic_ns();
+        if (!f.silent(now) && w.matched_participant(follow::participant_of(f.followed()))) {
+          *to = f.followed();
+          return true;
+        }
+      }
       if (Clock::now() > end || g_interrupted) return false;
       if (!told && waiting_ && Clock::now() > end - std::chrono::milliseconds(9500)) {
         waiting_("  looking for the " + who + " (Ctrl-C cancels: nothing sent)\n");
         told = true;
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    return true;
   }
   static int finish(std::string* reason, int rc, const std::string& why) {
     *reason = why;
@@ -277,19 +471,20 @@ class Station {
   }
 
   bus::Participant part_;
-  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_;
-  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status_;
-  bus::Reader<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> supervisor_;
-  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> platform_;
-  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase_;
+  std::mutex m_;  // the view and the followers: the readers' threads and the console's
+  View view_;
+  Followed<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_;
+  Followed<msg::ParamStatus, msg::ParamStatusPubSubType> status_;
+  Followed<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> supervisor_;
+  Followed<msg::PlatformState, msg::PlatformStatePubSubType> platform_;
+  Followed<msg::FlightPhase, msg::FlightPhasePubSubType> phase_;
   bus::Writer<msg::ParamRequest, msg::ParamRequestPubSubType> requests_;
   bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> motion_;
   bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flight_;
   std::string source_;
-  std::mutex m_;
-  View view_;
   unsigned long long next_id_ = 0;
   double last_ack_ms_ = 0;
+  int last_writes_ = 0;
   std::function<void(const std::string&)> waiting_;
 };
 
@@ -323,11 +518,13 @@ struct Alarms {
   std::string text;                            // the latest alarm
   bool muted = false;                          // the rate-limiting bell
   bool was_fault = false, was_lost = false;
+  std::uint64_t writer_alarms = 0;  // the view's writer alarms seen
   bool active() const { return raised > acknowledged; }
   // Raises an alarm on a new fault of the base or a platform gone silent.
   void update(const View& v, Clock::time_point now) {
-    const bool fault = v.have_platform && v.platform.mode() == 4;
-    const bool lost = v.have_platform && silent_s(v.platform_at, now) > 0;
+    const bool fault =
+        v.have_platform && static_cast<platform::Mode>(v.platform.mode()) == platform::Mode::kFault;
+    const bool lost = v.have_platform && (silent_s(v.platform_at, now) > 0 || v.platform_gone);
     if (fault && !was_fault) {
       ++raised;
       text = "ALARM base FAULT at " + clock_text(wall_now_ns()) + ": " +
@@ -336,6 +533,11 @@ struct Alarms {
     if (lost && !was_lost) {
       ++raised;
       text = "ALARM platform lost at " + clock_text(wall_now_ns());
+    }
+    if (v.writer_alarms > writer_alarms) {
+      ++raised;
+      text = "ALARM " + v.writer_alarm + " at " + clock_text(wall_now_ns());
+      writer_alarms = v.writer_alarms;
     }
     was_fault = fault;
     was_lost = lost;
@@ -349,14 +551,17 @@ std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock
   std::vector<service::BarItem> items;
   if (!v.have_platform) {
     items.push_back({"MOTION ? (NO PLATFORM)", "NO PLATFORM", 0});
+  } else if (const double s = silent_s(v.platform_at, now); s > 0 || v.platform_gone) {
+    // The last mode seen is not the mode now: a silent platform's is unknown.
+    const std::string age = s > 0 ? " " + age_text(s) : "";
+    items.push_back({"MOTION ? (PLATFORM SILENT" + age + (v.platform_gone ? ", GONE" : "") + ")",
+                     "MOTION ?" + age, 0});
   } else {
     const std::string mode = platform::mode_name(static_cast<platform::Mode>(v.platform.mode()));
     std::string full = "MOTION " + mode, brief = mode;
     if (v.platform.emergency_stop()) full += " EMERGENCY STOP (6: reset)", brief += " ESTOP";
     if (v.platform.fault()[0] != '\0') full += " (" + service::text_of(v.platform.fault()) + ")";
     if (v.platform.local_stop()) full += " LOCAL STOP", brief += " LOCAL STOP";
-    if (const double s = silent_s(v.platform_at, now); s > 0)
-      full += ", PLATFORM SILENT " + age_text(s), brief = mode + "? " + age_text(s);
     items.push_back({full, brief, 0});
   }
   if (a.active()) items.push_back({a.text + " (a: acknowledge)", "ALARM (a)", 0});
@@ -417,7 +622,7 @@ washout::WashoutParams params_of(const msg::ParamTargets& t) {
 }
 
 std::string answer_prefix(int rc) {
-  return rc == 1 ? "refused: " : rc == 3 ? "no answer: " : "";  // 4: the reason says "cancelled"
+  return rc == 1 ? "refused: " : rc == 3 ? "not confirmed: " : "";  // 4: the reason says so
 }
 
 // ---- the actions, shared by the subcommands and the menu ----
@@ -540,10 +745,16 @@ int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostr
   const auto start = Clock::now();
   const int rc = st.motion(k, &reason);
   const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  char timing[96];  // from the write to the platform's acknowledgement, and with the wait for it
-  std::snprintf(timing, sizeof timing, " (acknowledged %.1f ms after sending, %.0f ms in all)",
-                st.last_ack_ms(), total_ms);
-  out << (rc == 0 ? std::string(what) + timing : answer_prefix(rc) + reason) << "\n";
+  // From the first write to the platform's state showing it done, the writes that took, and the
+  // whole wait with the search for the platform.
+  char timing[128];
+  std::snprintf(timing, sizeof timing,
+                " (confirmed by the platform %.1f ms after sending, written %d time%s, %.0f ms in "
+                "all)",
+                st.last_ack_ms(), st.last_writes(), st.last_writes() == 1 ? "" : "s", total_ms);
+  const std::string writes = " (written " + std::to_string(st.last_writes()) + " time" +
+                             (st.last_writes() == 1 ? ")" : "s)");
+  out << (rc == 0 ? std::string(what) + timing : answer_prefix(rc) + reason + writes) << "\n";
   return rc;
 }
 
@@ -992,7 +1203,7 @@ int main(int argc, char** argv) {
             "  freeze | resume      freeze the flight (the cues fade to rest) or resume it\n"
             "  scenario NAME|FILE   fly another scenario (a name in the flight computer's\n"
             "                       configs/scenarios/, or a file there), after a fade to rest\n"
-            "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 no answer, 4 cancelled");
+            "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 not confirmed, 4 cancelled");
       },
       run);
 }

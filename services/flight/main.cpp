@@ -13,6 +13,7 @@
 
 #include "AircraftMotionPubSubTypes.h"
 #include "motioncue/config/scenario_yaml.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/freeze.hpp"
 #include "motioncue/service/match_watch.hpp"
@@ -23,6 +24,7 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-flight";
+constexpr std::size_t kReasonBytes = 200;  // of a refusal's reason, on the wire and in the log
 
 // A scenario file, or the name of one in configs/scenarios/.
 std::string scenario_path(const std::string& s) {
@@ -102,7 +104,9 @@ int run(cli::Args& args) {
   auto answer = [&](unsigned long long id, bool ok, const std::string& why) {
     phase.last_command_id(id);
     phase.last_command_accepted(ok);
-    phase.last_command_reason(why);
+    phase.last_command_reason(files::escaped(why, kReasonBytes));  // bounded on the wire too
+    if (!ok)
+      std::printf("%s: command %llu refused: %s\n", kName, id, phase.last_command_reason().c_str());
   };
   auto carry_out = [&](const msg::FlightCommand& c) {
     std::string what;
@@ -124,13 +128,13 @@ int run(cli::Args& args) {
           return config::load_flight_scenario(path, rate);
         });
         loading_id = c.id();
-        what = "loading scenario " + c.scenario();
+        what = "loading scenario " + files::quoted(c.scenario(), 80);
         break;
       default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
         return answer(c.id(), false,
                       "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
     }
-    std::printf("%s: %s (from %s)\n", kName, what.c_str(), c.source().c_str());
+    std::printf("%s: %s (from %s)\n", kName, what.c_str(), files::quoted(c.source(), 64).c_str());
     std::fflush(stdout);
     if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
   };

@@ -31,6 +31,7 @@
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/files/quote.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
@@ -41,15 +42,6 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-platform";
-
-// A sample's writer, as 16 bytes (GUID prefix and entity id).
-std::array<std::uint8_t, 16> guid_bytes(const eprosima::fastdds::dds::SampleInfo& info) {
-  std::array<std::uint8_t, 16> out{};
-  const auto& guid = info.sample_identity.writer_guid();
-  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.begin());
-  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), out.begin() + 12);
-  return out;
-}
 
 // The local stop input: a file whose first byte is '1' while the stop is pressed (a GPIO line's
 // sysfs value file, or a file a button's daemon keeps), read every 5 ms on a thread of its own
@@ -115,6 +107,7 @@ int run(cli::Args& args) {
   struct Motion {
     msg::MotionCommand cmd;
     std::array<char, 48> sender{};
+    std::array<char, 160> source{};         // what it says it is, bounded and escaped
     std::array<std::uint8_t, 16> writer{};  // the writer's GUID: (writer, id) names a command
   };
   service::Handoff<Motion> motion_box(16);
@@ -138,7 +131,7 @@ int run(cli::Args& args) {
       part, bus::topic::kActuatorCommand, part.stream_profile(true),
       [&](const msg::ActuatorCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
         const std::int64_t now = bus::monotonic_ns();
-        const std::array<std::uint8_t, 16> writer = guid_bytes(info);
+        const std::array<std::uint8_t, 16> writer = bus::writer_of(info);
         {
           std::lock_guard<std::mutex> lk(writer_m);
           const bool same = live_writer_ns != 0 && writer == live_writer;
@@ -165,9 +158,11 @@ int run(cli::Args& args) {
   bus::Reader<msg::MotionCommand, msg::MotionCommandPubSubType> motion_in(
       part, bus::topic::kMotionCommand, "command",
       [&](const msg::MotionCommand& c, const eprosima::fastdds::dds::SampleInfo& info) {
-        Motion m{c, {}, {}};
+        Motion m{c, {}, {}, {}};
         std::snprintf(m.sender.data(), m.sender.size(), "%s", part.sender_of(info).c_str());
-        m.writer = guid_bytes(info);
+        std::snprintf(m.source.data(), m.source.size(), "%s",
+                      files::escaped(c.source(), 32).c_str());  // off the servo loop
+        m.writer = bus::writer_of(info);
         motion_box.put(m);
       });
   realtime.raise_new_threads();  // the participant's threads at kDdsPriority
@@ -307,8 +302,8 @@ int run(cli::Args& args) {
       *slot = {m.writer, mc.id(), ok, st.last_motion_command_reason(), tick};
       LogLine line;  // said by the logger thread: the loop never prints
       std::snprintf(line.text.data(), line.text.size(),
-                    "%s: motion command %llu from %s (says %.32s): %s%s", kName,
-                    static_cast<unsigned long long>(mc.id()), m.sender.data(), mc.source().c_str(),
+                    "%s: motion command %llu from %s (says %s): %s%s", kName,
+                    static_cast<unsigned long long>(mc.id()), m.sender.data(), m.source.data(),
                     ok ? "done" : "refused: ", why.c_str());
       if (!log_box.try_put(line)) ++log_dropped;
     }

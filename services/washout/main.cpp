@@ -2,9 +2,9 @@
 //
 // The filter and the eq. (5) limiter belong to the sample thread alone; nothing it does waits
 // on another thread or holds a lock another thread can hold long:
-//  1. this thread, woken by parameter targets or every 20 ms: new targets? Validate the whole
-//     set (off the sample path); hand it over, or refuse it with a reason in the status (nothing
-//     changes then);
+//  1. this thread, woken by parameter targets or every 20 ms: new targets? From the supervisor's
+//     writer only (TargetsIntake): validate the whole set (off the sample path); hand it over, or
+//     refuse it with a reason in the status (nothing changes then);
 //  2. the sample reader's thread, for each aircraft sample in order as it arrives: a set handed
 //     over? (try_take: never waits) Derive dt from the sample times (guarded), step the rate
 //     limiter and push the effective set into the filter, step the filter, publish the platform
@@ -16,12 +16,16 @@
 //     ends, and every 0.5 s, samples or not. No DDS write is made under a lock.
 #include <atomic>
 #include <cstdio>
+#include <limits>
+#include <optional>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/files/quote.hpp"
+#include "motioncue/follow/single_writer.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
@@ -45,6 +49,110 @@ std::vector<std::size_t> still_limited(const washout::WashoutParams& target,
   return out;
 }
 
+// 1. The parameter targets, believed from one writer: the supervisor's (the first one seen; under
+// --security, one holding the supervisor's identity). Targets from another writer are refused
+// with a reason in the status and logged, and the latest of them kept: once the followed writer
+// has left (its DDS match ended: a restarted supervisor's new writer matches before the old one's
+// lease runs out), that writer is followed and its targets taken. Every set taken or refused is
+// logged with its writer's authenticated identity.
+class TargetsIntake {
+ public:
+  TargetsIntake(bus::Participant& part, double dt_nominal)
+      : part_(part), dt_(dt_nominal), reader_(part, bus::topic::kParamTargets, "state") {}
+  // Waits up to `timeout` for targets; true when the status is due (a set taken or refused).
+  bool poll(std::chrono::milliseconds timeout) {
+    reader_.wait(timeout);
+    bool due = false;
+    if (from_.following() && !reader_.writer_matched(from_.followed())) {
+      from_.lost(from_.followed());
+      if (pending_) {
+        const Pending p = std::move(*pending_);
+        pending_.reset();
+        due |= offer(p.targets, p.writer, p.sender);
+      }
+    }
+    while (reader_.take(targets_))
+      due |= offer(targets_, bus::writer_of(reader_.info()), part_.sender_of(reader_.info()));
+    return due;
+  }
+  // The validated sets, for the sample thread, newest last.
+  bool take_accepted(washout::WashoutParams* p) {
+    if (!accepted_) return false;
+    *p = *accepted_;
+    accepted_.reset();
+    return true;
+  }
+  const washout::WashoutParams& target() const { return target_; }
+  void start_from(const config::ParamSetFile& initial) {
+    target_ = initial.params, set_name_ = initial.configuration;
+  }
+  const std::string& set_name() const { return set_name_; }
+  unsigned long long revision() const { return revision_; }
+  const std::string& rejected() const { return rejected_; }
+
+ private:
+  struct Pending {
+    msg::ParamTargets targets;
+    follow::WriterId writer;
+    std::string sender;
+  };
+  bool offer(const msg::ParamTargets& t, const follow::WriterId& writer,
+             const std::string& sender) {
+    const bool trusted = !part_.secure() || sender == "supervisor";
+    const follow::Verdict v = from_.offer(writer, t.header().seq(), bus::monotonic_ns(), trusted);
+    const std::string who =
+        files::quoted(sender, 48) + " (writer " + follow::writer_text(writer) + ")";
+    if (v == follow::Verdict::kSwitched)
+      std::printf("%s: the targets' writer before left: following %s\n", kName, who.c_str());
+    if (!follow::believed(v)) {
+      rejected_ =
+          "revision " + std::to_string(t.revision()) + " from " + who + " refused: " +
+          (v == follow::Verdict::kBackwards   ? "not after the last one taken"
+           : v == follow::Verdict::kUntrusted ? "not the supervisor's identity"
+                                              : "the targets are the supervisor's writer's, " +
+                                                    follow::writer_text(from_.followed()));
+      if (v == follow::Verdict::kForeign) pending_ = Pending{t, writer, sender};
+      std::printf("%s: %s\n", kName, rejected_.c_str());
+      std::fflush(stdout);
+      return true;
+    }
+    washout::WashoutParams p;
+    std::string why;
+    if (service::plain_name("set name", t.set_name(), &why) &&
+        service::params_from(t.params(), t.cost_order(), p, &why)) {
+      const auto issues = washout::validate(p, dt_);
+      if (issues.empty()) {
+        accepted_ = p;
+        target_ = p;
+        set_name_ = t.set_name();
+        revision_ = t.revision();
+        rejected_.clear();
+        std::printf("%s: targets revision %llu (set %s) taken from %s\n", kName,
+                    static_cast<unsigned long long>(t.revision()), set_name_.c_str(), who.c_str());
+        std::fflush(stdout);
+        return true;
+      }
+      why = issues.front().name + ": " + issues.front().message;
+    }
+    rejected_ = "revision " + std::to_string(t.revision()) + " refused: " + why;
+    std::printf("%s: %s (from %s)\n", kName, rejected_.c_str(), who.c_str());
+    std::fflush(stdout);
+    return true;
+  }
+
+  bus::Participant& part_;
+  double dt_;
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> reader_;
+  // Targets are written on change only: a writer is replaced when it leaves, never for silence.
+  follow::SingleWriter from_{std::numeric_limits<std::int64_t>::max()};
+  msg::ParamTargets targets_;
+  std::optional<Pending> pending_;
+  std::optional<washout::WashoutParams> accepted_;
+  washout::WashoutParams target_;
+  std::string set_name_, rejected_;
+  unsigned long long revision_ = 0;
+};
+
 int run(cli::Args& args) {
   const double dt_nominal = service::nominal_step(args);
   const config::ParamSetFile initial = config::load_param_set(args.get("--params"), dt_nominal);
@@ -52,13 +160,11 @@ int run(cli::Args& args) {
 
   washout::WashoutFilter filter(initial.params, geometry.pilot_head);
   washout::ParamRateLimiter limiter(initial.params);
-  std::string set_name = initial.configuration, rejected;
-  unsigned long long target_revision = 0;
 
   service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
-      part, bus::topic::kParamTargets, "state");
+  TargetsIntake targets_in(part, dt_nominal);
+  targets_in.start_from(initial);
   bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
       part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
@@ -123,41 +229,20 @@ int run(cli::Args& args) {
               {"platform-pose readers (motioncue-actuators)", "actuators",
                [&] { return pose_out.matched(); }}});
 
-  msg::ParamTargets targets;
   msg::ParamStatus status;
-  washout::WashoutParams target = initial.params, effective = initial.params, moved;
+  washout::WashoutParams effective = initial.params, moved, accepted;
   std::vector<std::size_t> limited;
   bool was_limiting = true;
   std::uint32_t was_unseen = 0;
   unsigned long long resets_seen = 0;
   std::int64_t next_status_ns = 0;
   while (!bus::stop_requested()) {
-    targets_in.wait(std::chrono::milliseconds(20));
     // 1. Parameter targets (validated as a whole set, handed over whole or refused).
-    bool status_due = false;
-    while (targets_in.take(targets)) {
-      washout::WashoutParams p;
-      std::string why;
-      if (service::plain_name("set name", targets.set_name(), &why) &&
-          service::params_from(targets.params(), targets.cost_order(), p, &why)) {
-        const auto issues = washout::validate(p, dt_nominal);
-        if (issues.empty()) {
-          target_box.put(p);
-          target = p;
-          set_name = targets.set_name();
-          target_revision = targets.revision();
-          rejected.clear();
-        } else {
-          why = issues.front().name + ": " + issues.front().message;
-        }
-      }
-      if (!why.empty())
-        rejected = "revision " + std::to_string(targets.revision()) + " refused: " + why;
-      status_due = true;
-    }
+    const bool status_due = targets_in.poll(std::chrono::milliseconds(20));
+    if (targets_in.take_accepted(&accepted)) target_box.put(accepted);
     const bool moved_now = effective_box.try_take_newest(moved);
     if (moved_now) effective = moved;
-    if (status_due || moved_now) limited = still_limited(target, effective);
+    if (status_due || moved_now) limited = still_limited(targets_in.target(), effective);
     if (resets_total.load(std::memory_order_relaxed) != resets_seen) {
       resets_seen = resets_total.load(std::memory_order_relaxed);
       std::fprintf(stderr, "%s: non-finite filter state: reset to neutral (%llu so far)\n", kName,
@@ -174,14 +259,14 @@ int run(cli::Args& args) {
       status.header().seq(status.header().seq() + 1);
       status.header().sample_time_s(t_last.load(std::memory_order_relaxed));
       status.header().stamp_ns(now);
-      status.target_revision(target_revision);
-      status.set_name(set_name);
+      status.target_revision(targets_in.revision());
+      status.set_name(targets_in.set_name());
       status.rate_limiting(limiting);
       status.limited().clear();
       for (std::size_t i : limited)
         status.limited().push_back(washout::ParamSchema::instance().specs()[i].name);
       service::fill_params(status.effective(), effective);
-      status.rejected_reason(rejected);
+      status.rejected_reason(targets_in.rejected());
       status_out.write(status);
       next_status_ns = now + 500'000'000;
       was_limiting = limiting;

@@ -99,6 +99,43 @@ TEST(Bus, MatchCountsFollowEndpointsComingAndGoing) {
   ASSERT_TRUE(eventually([&] { return w.matched() == 0; }));
 }
 
+// A command is meant for one participant: a writer knows which participants' readers it is
+// matched with, and a reader which writers; a sample names its writer, whose participant is the
+// one whose reader the writer matched.
+TEST(Bus, EndpointsKnowWhichParticipantsTheyAreMatchedWith) {
+  Participant a(options(63, "test-a")), b(options(63, "test-b")), c(options(63, "test-c"));
+  PoseWriter w(a, topic::kPlatformPose, a.stream_profile());
+  auto rb = std::make_unique<PoseReader>(b, topic::kPlatformPose, b.stream_profile());
+  ASSERT_TRUE(eventually([&] { return w.matched() == 1 && rb->matched() == 1; }));
+  ASSERT_NO_FATAL_FAILURE(write_seq(w, 1));
+  msg::PlatformPose p;
+  ASSERT_TRUE(eventually([&] { return rb->take(p); }));
+  const follow::WriterId writer = writer_of(rb->info());
+  EXPECT_TRUE(rb->writer_matched(writer));
+  // The reader's participant is b's: the writer's match names it, and not c's.
+  PoseWriter wb(b, topic::kPlatformPose, b.stream_profile());
+  PoseReader ra(a, topic::kPlatformPose, a.stream_profile());
+  ASSERT_TRUE(eventually([&] { return ra.matched() == 2; }));
+  ASSERT_NO_FATAL_FAILURE(write_seq(wb, 1));
+  ASSERT_TRUE(eventually([&] { return ra.take(p) && writer_of(ra.info()) != writer; }));
+  const follow::ParticipantId pb = follow::participant_of(writer_of(ra.info()));
+  EXPECT_NE(pb, follow::participant_of(writer));
+  EXPECT_TRUE(w.matched_participant(pb));
+  PoseWriter wc(c, topic::kPlatformPose, c.stream_profile());
+  ASSERT_TRUE(eventually([&] { return ra.matched() == 3; }));
+  ASSERT_NO_FATAL_FAILURE(write_seq(wc, 1));
+  ASSERT_TRUE(eventually([&] {
+    return ra.take(p) && follow::participant_of(writer_of(ra.info())) != pb &&
+           writer_of(ra.info()) != writer;
+  }));
+  const follow::ParticipantId pc = follow::participant_of(writer_of(ra.info()));
+  EXPECT_FALSE(w.matched_participant(pc)) << "c has no reader of the topic";
+  // b's reader goes: the writer no longer names b.
+  rb.reset();
+  ASSERT_TRUE(eventually([&] { return !w.matched_participant(pb); }));
+  EXPECT_TRUE(ra.writer_matched(writer));
+}
+
 TEST(Bus, AListeningReaderTakesWhatArrivedAndCountsMissedDeadlines) {
   Participant pub(options(32, "test-pub")), sub(options(32, "test-sub"));
   PoseWriter w(pub, topic::kPlatformPose, pub.stream_profile());

@@ -18,3 +18,4 @@ motioncue_test(test_service SOURCES service/test_step_guard.cpp service/test_con
                service/test_stream_watch.cpp service/test_handoff.cpp
                service/test_match_watch.cpp service/test_cpu_list.cpp
                LIBS motioncue_service)
+motioncue_test(test_follow SOURCES follow/test_single_writer.cpp LIBS motioncue_follow)

@@ -59,7 +59,7 @@ TEST(TrackCsv, ErrorsNameTheLine) {
             "in.csv:2: column 'fx': '9999999999999999999999999999999999999999...' (5000001 "
             "bytes) is not a finite number");
   EXPECT_EQ(error_of(kHeader + "0,\x1b[2J,0,-9.8,0,0,0\n"),
-            "in.csv:2: column 'fx': '?[2J' is not a finite number");
+            "in.csv:2: column 'fx': '\\x1b[2J' is not a finite number");
   EXPECT_NE(error_of(kHeader + "0,0,0,-9.8,0,0,0\n0.01,0,0,-9.8,0,0,0\n0.03,0,0,-9.8,0,0,0\n")
                 .find("in.csv:4: time step"),
             std::string::npos);

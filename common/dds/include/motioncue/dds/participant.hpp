@@ -15,6 +15,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -28,6 +29,7 @@
 
 #include "motioncue/dds/runtime.hpp"
 #include "motioncue/dds/stream_watch.hpp"
+#include "motioncue/follow/single_writer.hpp"
 
 namespace motioncue::bus {
 
@@ -47,6 +49,47 @@ inline constexpr const char* kMotionCommand = "motioncue/motion_command";
 inline constexpr const char* kParamRequest = "motioncue/param_request";
 inline constexpr const char* kSupervisorStatus = "motioncue/supervisor_status";
 }  // namespace topic
+
+// A sample's writer (its GUID, 16 bytes), and a matched endpoint's, from its instance handle.
+inline follow::WriterId id_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  follow::WriterId out{};
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), out.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), out.begin() + 12);
+  return out;
+}
+inline follow::WriterId writer_of(const eprosima::fastdds::dds::SampleInfo& info) {
+  return id_of(info.sample_identity.writer_guid());
+}
+inline follow::WriterId endpoint_of(const eprosima::fastdds::dds::InstanceHandle_t& handle) {
+  return id_of(eprosima::fastrtps::rtps::iHandle2GUID(handle));
+}
+
+// The endpoints an endpoint is matched with, as its match events say (kept on the Fast DDS thread
+// that learns of them, under a mutex of its own: nothing on a sample or write path takes it).
+class MatchedEndpoints {
+ public:
+  void update(const eprosima::fastdds::dds::InstanceHandle_t& handle, int change) {
+    const follow::WriterId id = endpoint_of(handle);
+    std::lock_guard<std::mutex> lk(m_);
+    const auto it = std::find(ids_.begin(), ids_.end(), id);
+    if (change > 0 && it == ids_.end()) ids_.push_back(id);
+    if (change < 0 && it != ids_.end()) ids_.erase(it);
+  }
+  bool has(const follow::WriterId& id) const {
+    std::lock_guard<std::mutex> lk(m_);
+    return std::find(ids_.begin(), ids_.end(), id) != ids_.end();
+  }
+  // Whether an endpoint of this participant is matched.
+  bool has_participant(const follow::ParticipantId& p) const {
+    std::lock_guard<std::mutex> lk(m_);
+    return std::any_of(ids_.begin(), ids_.end(),
+                       [&](const follow::WriterId& id) { return follow::participant_of(id) == p; });
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::vector<follow::WriterId> ids_;
+};
 
 enum class Transport { kUdpLoopback, kShmLoopback, kLan };
 Transport parse_transport(const std::string& s);  // "udp", "shm", "lan"; throws otherwise
@@ -156,6 +199,8 @@ class Writer {
     }
   }
   unsigned long long failures() const { return failures_; }
+  // This writer's GUID, as a reader's SampleInfo names it (writer_of).
+  follow::WriterId id() const { return id_of(w_->guid()); }
   // Until every matched reader acknowledged everything written (reliable), or the timeout.
   bool wait_for_acks(std::chrono::milliseconds timeout) {
     const eprosima::fastrtps::Duration_t d(
@@ -168,14 +213,22 @@ class Writer {
   // normal-priority thread asking while busy computers preempted it held a real-time writer's
   // writes up to 10 ms.)
   int matched() const { return matches_.count.load(std::memory_order_acquire); }
+  // Whether a reader of participant `p` is matched: a command for one participant is written
+  // once its reader is, not when any reader is (another reader matched first would take the
+  // write, and the intended one would miss it).
+  bool matched_participant(const follow::ParticipantId& p) const {
+    return matches_.readers.has_participant(p);
+  }
 
  private:
   // Counts matches on the Fast DDS thread that learns of them (a store, nothing more).
   struct MatchCount : eprosima::fastdds::dds::DataWriterListener {
     std::atomic<int> count{0};
+    MatchedEndpoints readers;
     void on_publication_matched(
         eprosima::fastdds::dds::DataWriter*,
         const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+      readers.update(s.last_subscription_handle, s.current_count_change);
       count.store(s.current_count, std::memory_order_release);
     }
   };
@@ -259,6 +312,12 @@ class Reader {
   // The writers matched now, as the last match event said: read without a lock (see
   // Writer::matched()).
   int matched() const { return listener_.matched.load(std::memory_order_acquire); }
+  // Whether this writer is matched now (a writer whose participant left is not).
+  bool writer_matched(const follow::WriterId& w) const { return listener_.writers.has(w); }
+  // When a writer last matched or left (monotonic ns; 0: never).
+  std::int64_t last_match_change_ns() const {
+    return listener_.matched_at_ns.load(std::memory_order_acquire);
+  }
   std::int64_t last_arrival_ns() const {
     return listener_.arrival_ns.load(std::memory_order_acquire);
   }
@@ -295,12 +354,16 @@ class Reader {
     std::atomic<std::int64_t> arrival_ns{0};
     std::atomic<std::uint64_t> arrivals{0};
     std::atomic<int> matched{0};  // writers matched, from the last match event
-    std::mutex m;                 // held while on_sample runs
+    MatchedEndpoints writers;
+    std::atomic<std::int64_t> matched_at_ns{0};
+    std::mutex m;  // held while on_sample runs
     bool enabled = true;
     // `dr` is valid here even while create_datareader has not returned (r_ not yet set).
     void on_subscription_matched(
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+      writers.update(s.last_publication_handle, s.current_count_change);
+      matched_at_ns.store(monotonic_ns(), std::memory_order_release);
       matched.store(s.current_count, std::memory_order_release);
     }
     void on_data_available(eprosima::fastdds::dds::DataReader* dr) override {
