@@ -379,8 +379,12 @@ int run(cli::Args& args) {
                 out_of_sequence.load());
   if (repeats > 0)
     std::printf("%s: %llu motion commands sent again, answered again\n", kName, repeats);
-  if (log_dropped > 0)
-    std::printf("%s: %llu log lines dropped (the logger was busy)\n", kName, log_dropped.load());
+  // Lines the logger was too busy to be handed, and lines a flood pushed out of the full box.
+  if (const unsigned long long lost = log_dropped.load() + log_box.dropped(); lost > 0)
+    std::printf("%s: %llu log lines dropped (a flood, or the logger busy)\n", kName, lost);
+  if (const unsigned long long lost = motion_box.dropped(); lost > 0)
+    std::printf("%s: %llu motion commands dropped (more than 16 in a tick: a flood)\n", kName,
+                lost);
   const platform::BaseStatus& fin = base.status();
   std::printf(
       "%s: %llu ticks, %llu commands, %llu states, %llu overruns, %llu faults, %llu setpoint "

@@ -13,10 +13,13 @@ TEST(Handoff, KeepsTheLastValuesInOrderAndTheNewestAlone) {
   std::vector<int> got;
   EXPECT_FALSE(h.try_take_all(got));
   for (int v = 1; v <= 5; ++v) h.put(v);  // 1 and 2 fall out
+  EXPECT_EQ(h.dropped(), 2u) << "what fell out is counted";
   ASSERT_TRUE(h.try_take_all(got));
   EXPECT_EQ(got, (std::vector<int>{3, 4, 5}));
   EXPECT_FALSE(h.try_take_all(got));
   EXPECT_TRUE(got.empty());
+  h.put(6);
+  EXPECT_EQ(h.dropped(), 2u) << "room again: nothing falls out";
 
   Handoff<int> latest;  // capacity 1
   latest.put(7);

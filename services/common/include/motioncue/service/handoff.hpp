@@ -16,7 +16,8 @@ class Handoff {
  public:
   explicit Handoff(std::size_t capacity = 1) : buf_(capacity > 0 ? capacity : 1) {}
 
-  // The DDS side (may wait briefly for the lock): adds v; beyond capacity the oldest goes.
+  // The DDS side (may wait briefly for the lock): adds v; beyond capacity the oldest goes (and
+  // is counted: dropped()).
   void put(const T& v) {
     std::lock_guard<std::mutex> lk(m_);
     push(v);
@@ -47,18 +48,26 @@ class Handoff {
     size_ = 0;
     return true;
   }
+  // Values put beyond capacity, so never taken (the oldest of a full box goes): what a flood cost.
+  unsigned long long dropped() {
+    std::lock_guard<std::mutex> lk(m_);
+    return dropped_;
+  }
 
  private:
   void push(const T& v) {
     buf_[(head_ + size_) % buf_.size()] = v;  // assignment reuses what the slot holds
-    if (size_ < buf_.size())
+    if (size_ < buf_.size()) {
       ++size_;
-    else
+    } else {
       head_ = (head_ + 1) % buf_.size();
+      ++dropped_;
+    }
   }
   std::mutex m_;
   std::vector<T> buf_;
   std::size_t head_ = 0, size_ = 0;
+  unsigned long long dropped_ = 0;
 };
 
 }  // namespace motioncue::service
