@@ -152,6 +152,7 @@ struct Followed {
   follow::SingleWriter follower{static_cast<std::int64_t>(kStaleS * 1e9)};
   const char* role;                   // the security role that owns the topic ("platform")
   const char* what;                   // for alarms ("PlatformState")
+  std::string second;                 // the latest second writer alarm, for a refusal to confirm
   bus::Reader<T, PubSubType> reader;  // last: its callbacks use the members above
 };
 
@@ -344,7 +345,7 @@ class Station {
     return t.header().seq();
   }
   template <class T, class PST>
-  void writer_alarm(const Followed<T, PST>& f, const follow::Event& e,
+  void writer_alarm(Followed<T, PST>& f, const follow::Event& e,
                     const eprosima::fastdds::dds::SampleInfo& info) {
     const std::string w =
         follow::writer_text(e.writer) +
@@ -353,6 +354,7 @@ class Station {
     switch (e.kind) {
       case follow::Event::kSecondWriter:
         view_.writer_alarm = "a second " + what + " writer " + w + " (not believed)";
+        f.second = view_.writer_alarm;
         break;
       case follow::Event::kBackwards:
         view_.writer_alarm = what + " from " + w + " went back (refused)";
@@ -421,7 +423,7 @@ class Station {
       return finish(reason, 4,
                     "cancelled: sent, but its answer was not waited for (it may be carried out)");
     if (!answer) return finish(reason, 3, "the " + who + " did not answer within 5 s");
-    if (const std::string two = contested(f); !two.empty())
+    if (const std::string two = contested(state); !two.empty())
       return finish(reason, 3,
                     "the answer came, but " + two + ": which is the " + who + " cannot be told");
     if (!finished)
@@ -432,11 +434,12 @@ class Station {
     return finish(reason, answer->accepted ? 0 : 1, answer->reason);
   }
   // Who writes the state beside the followed writer, if anyone does.
-  std::string contested(const follow::SingleWriter& f) {
+  template <class T, class PST>
+  std::string contested(const Followed<T, PST>& state) {
     std::lock_guard<std::mutex> lk(m_);
-    return f.contested(bus::monotonic_ns())
-               ? "another writer writes its state beside " + follow::writer_text(f.followed()) +
-                     " (" + view_.writer_alarm + ")"
+    return state.follower.contested(bus::monotonic_ns())
+               ? "another writer writes its state beside " +
+                     follow::writer_text(state.follower.followed()) + " (" + state.second + ")"
                : std::string();
   }
   // Up to 10 s for the service (the one writer of its state this console follows, live) and its
