@@ -3,4 +3,4 @@
 add_library(motioncue_dds STATIC src/participant.cpp src/runtime.cpp)
 target_include_directories(motioncue_dds PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(motioncue_dds PUBLIC motioncue_idl motioncue_follow fastrtps fastcdr Threads::Threads
-                      PRIVATE motioncue_warnings)
+                      PRIVATE motioncue_files motioncue_warnings)

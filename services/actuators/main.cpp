@@ -17,9 +17,15 @@ namespace {
 
 constexpr const char* kName = "motioncue-actuators";
 
+// What the actuator stage loads before its participant (and --check validates).
+platform::Geometry load(const cli::Args& args) {
+  service::nominal_step(args);
+  return config::load_geometry(args.get("--geometry"));
+}
+
 int run(cli::Args& args) {
   const double dt_nominal = service::nominal_step(args);
-  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+  const platform::Geometry geometry = load(args);
   platform::ActuatorTransform transform(geometry);
 
   service::RealtimeStart realtime(args, kName);  // before the participant
@@ -71,5 +77,5 @@ int main(int argc, char** argv) {
             .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
             .option("--rate", "HZ", "nominal pose rate (guards dt)", "500");
       },
-      run);
+      run, [](const cli::Args& a) { load(a); });
 }

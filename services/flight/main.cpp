@@ -48,12 +48,25 @@ void dump_track(const std::string& path, const offline::Track& t) {
   w.close();
 }
 
-int run(cli::Args& args) {
+// What the flight model loads before its participant (and --check validates).
+struct Config {
+  double rate, fade;
+  config::FlightScenario scenario;
+};
+Config load(const cli::Args& args) {
   const double rate = args.get_double("--rate");
-  if (!(rate >= 10 && rate <= 5000)) throw cli::UsageError("--rate must be in [10, 5000] Hz");
+  if (!(rate >= 10 && rate <= 5000)) args.fail("--rate", "must be in [10, 5000] Hz");
   const double fade = args.get_double("--freeze-fade");
-  if (!(fade > 0 && fade <= 30)) throw cli::UsageError("--freeze-fade must be in (0, 30] s");
-  config::FlightScenario sc = config::load_flight_scenario(args.get("--scenario"), rate);
+  if (!(fade > 0 && fade <= 30)) args.fail("--freeze-fade", "must be in (0, 30] s");
+  args.get_int("--wait-subscribers", 0, 64);
+  // A file, or a name in configs/scenarios/, as the instructor's SCENARIO command takes it.
+  return {rate, fade, config::load_flight_scenario(scenario_path(args.get("--scenario")), rate)};
+}
+
+int run(cli::Args& args) {
+  Config cfg = load(args);
+  const double rate = cfg.rate, fade = cfg.fade;
+  config::FlightScenario sc = std::move(cfg.scenario);
   const auto& samples = sc.flight.track.samples;
   if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
   const long wait_for = args.get_int("--wait-subscribers", 0, 64);
@@ -250,5 +263,5 @@ int main(int argc, char** argv) {
             .option("--freeze-fade", "S",
                     "how long the cues take to fade to rest on a freeze, and back on resume", "1");
       },
-      run);
+      run, [](const cli::Args& a) { load(a); });
 }

@@ -80,14 +80,25 @@ class StopInput {
   std::thread thread_;
 };
 
+// What the platform loads before its participant (and --check validates).
+struct Config {
+  double rate, state_rate;
+  platform::Geometry geometry;
+};
+Config load(const cli::Args& args) {
+  Config c{args.get_double("--rate"), args.get_double("--state-rate"), {}};
+  if (!(c.rate >= 100 && c.rate <= 10000)) args.fail("--rate", "must be in [100, 10000] Hz");
+  if (!(c.state_rate >= c.rate / 8 && c.state_rate <= c.rate))  // at most 8 taken per state
+    args.fail("--state-rate", "must be in [--rate / 8, --rate] Hz");
+  c.geometry = config::load_geometry(args.get("--geometry"));
+  return c;
+}
+
 int run(cli::Args& args) {
-  const double rate = args.get_double("--rate");
-  if (!(rate >= 100 && rate <= 10000)) throw cli::UsageError("--rate must be in [100, 10000] Hz");
-  const double state_rate = args.get_double("--state-rate");
-  if (!(state_rate >= rate / 8 && state_rate <= rate))  // at most 8 commands taken per state
-    throw cli::UsageError("--state-rate must be in [--rate / 8, --rate] Hz");
-  const auto state_ticks = static_cast<unsigned long long>(std::lround(rate / state_rate));
-  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+  const Config cfg = load(args);
+  const double rate = cfg.rate;
+  const auto state_ticks = static_cast<unsigned long long>(std::lround(rate / cfg.state_rate));
+  const platform::Geometry& geometry = cfg.geometry;
   platform::SimulatedDriver driver(geometry, platform::park_lengths(geometry));
   platform::MotionBase base(geometry, driver);
 
@@ -418,5 +429,5 @@ int main(int argc, char** argv) {
                   "SCHED_FIFO (servo loop above the DDS threads) and locked memory (root or "
                   "RLIMIT_RTPRIO)");
       },
-      run);
+      run, [](const cli::Args& a) { load(a); });
 }

@@ -44,21 +44,38 @@ bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std
          service::params_from(si, r.cost_order(), out.params, why);
 }
 
-int run(cli::Args& args) {
-  const double dt = service::nominal_step(args);
-  std::string params_path = args.get("--params"), schedule_path, pilot = "none";
+// What the supervisor loads before its participant (and --check validates): the pilot's profile,
+// its set and schedule, or those given.
+struct Config {
+  double dt = 0;
+  std::string pilot = "none";
+  config::ParamSetFile initial;
+  std::optional<supervisor::Schedule> schedule;
+};
+Config load(const cli::Args& args) {
+  Config c;
+  c.dt = service::nominal_step(args);
+  std::string params_path = args.get("--params"), schedule_path;
   if (args.has("--pilot")) {
     const config::PilotProfile prof =
         config::load_pilot(service::config_dir() + "/pilots/" + args.get("--pilot") + ".yaml");
-    pilot = prof.pilot;
+    c.pilot = prof.pilot;
     params_path = prof.params;
     schedule_path = prof.schedule;
   }
   if (args.has("--params")) params_path = args.get("--params");
   if (args.has("--schedule")) schedule_path = args.get("--schedule");
-  const config::ParamSetFile initial = config::load_param_set(params_path, dt);
-  std::optional<supervisor::Schedule> schedule;
-  if (!schedule_path.empty()) schedule = config::load_schedule(schedule_path, dt);
+  c.initial = config::load_param_set(params_path, c.dt);
+  if (!schedule_path.empty()) c.schedule = config::load_schedule(schedule_path, c.dt);
+  return c;
+}
+
+int run(cli::Args& args) {
+  const Config cfg = load(args);
+  const double dt = cfg.dt;
+  const std::string& pilot = cfg.pilot;
+  const config::ParamSetFile& initial = cfg.initial;
+  const std::optional<supervisor::Schedule>& schedule = cfg.schedule;
   supervisor::Supervisor sup({initial.configuration, initial.params}, dt, schedule);
   sup.set_pilot_name(pilot);
   // Another pilot, asked for by the instructor: the profile from this computer's configs/pilots/
@@ -195,5 +212,5 @@ int main(int argc, char** argv) {
                     "pilot profile configs/pilots/NAME.yaml: preferred set and schedule")
             .option("--rate", "HZ", "the washout's rate, for the stability check", "500");
       },
-      run);
+      run, [](const cli::Args& a) { load(a); });
 }

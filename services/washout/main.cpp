@@ -153,10 +153,23 @@ class TargetsIntake {
   unsigned long long revision_ = 0;
 };
 
+// What the washout loads before its participant (and --check validates).
+struct Config {
+  double dt;
+  config::ParamSetFile initial;
+  platform::Geometry geometry;
+};
+Config load(const cli::Args& args) {
+  const double dt = service::nominal_step(args);
+  return {dt, config::load_param_set(args.get("--params"), dt),
+          config::load_geometry(args.get("--geometry"))};
+}
+
 int run(cli::Args& args) {
-  const double dt_nominal = service::nominal_step(args);
-  const config::ParamSetFile initial = config::load_param_set(args.get("--params"), dt_nominal);
-  const platform::Geometry geometry = config::load_geometry(args.get("--geometry"));
+  const Config cfg = load(args);
+  const double dt_nominal = cfg.dt;
+  const config::ParamSetFile& initial = cfg.initial;
+  const platform::Geometry& geometry = cfg.geometry;
 
   washout::WashoutFilter filter(initial.params, geometry.pilot_head);
   washout::ParamRateLimiter limiter(initial.params);
@@ -295,5 +308,5 @@ int main(int argc, char** argv) {
             .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
             .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500");
       },
-      run);
+      run, [](const cli::Args& a) { load(a); });
 }

@@ -4,3 +4,6 @@ add_dependencies(test_offline_runner motioncue-offline)
 motioncue_test(test_no_bump SOURCES test_no_bump.cpp LIBS motioncue_washout motioncue_offline motioncue_config)
 motioncue_test(test_omct_tool SOURCES test_omct_tool.cpp LIBS motioncue_offline motioncue_config)
 add_dependencies(test_omct_tool motioncue-omct motioncue-offline)
+motioncue_test(test_check SOURCES test_check.cpp)
+add_dependencies(test_check motioncue-platform motioncue-flight motioncue-washout motioncue-actuators
+                 motioncue-supervisor)

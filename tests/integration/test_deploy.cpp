@@ -98,7 +98,7 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   const std::string bad = s.dir() + "/platform.yaml";
   ASSERT_EQ(run_command("printf 'domain: 7\\ntransport: lna\\n' > " + bad).exit_code, 0);
   const CommandResult r = run_command(bin("motioncue-platform") + " --config " + bad + " --check");
-  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.exit_code, 1) << "bad configuration (from the file), not bad usage";
   EXPECT_NE(r.output.find(bad + ":2: transport: transport 'lna' is not udp, shm or lan"),
             std::string::npos)
       << r.output;
@@ -106,8 +106,8 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   ASSERT_EQ(run_command("printf 'domain: 7\\nrealtime: true\\ndomain: 8\\n' > " + bad).exit_code,
             0);
   const CommandResult d = run_command(bin("motioncue-platform") + " --config " + bad + " --check");
-  EXPECT_EQ(d.exit_code, 2);
-  EXPECT_NE(d.output.find(bad + ":3: domain: duplicate key (first on line 1)"), std::string::npos)
+  EXPECT_EQ(d.exit_code, 1);
+  EXPECT_NE(d.output.find(bad + ":3: 'domain': duplicate key (first on line 1)"), std::string::npos)
       << d.output;
 }
 

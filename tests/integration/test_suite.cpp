@@ -640,8 +640,8 @@ TEST(Suite, ServicesRefuseBadConfigurationWithAClearMessage) {
   std::ofstream(cfg) << "rate: 500\nspeed: 3\n";
   Child& c = s.start("actuators", {"--config", cfg});
   ASSERT_TRUE(c.wait_exit(std::chrono::seconds(20)));
-  EXPECT_EQ(c.exit_code(), 2);
-  EXPECT_NE(c.output().find(cfg + ":2: speed: unknown key"), std::string::npos) << c.output();
+  EXPECT_EQ(c.exit_code(), 1) << "bad configuration, not bad usage";
+  EXPECT_NE(c.output().find(cfg + ":2: 'speed': unknown key"), std::string::npos) << c.output();
   for (const char* svc : {"flight", "washout", "actuators", "platform", "supervisor", "record"}) {
     const auto h = run_command(bin(std::string("motioncue-") + svc) + " --help");
     EXPECT_EQ(h.exit_code, 0) << svc;

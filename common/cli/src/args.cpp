@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "motioncue/files/quote.hpp"
 #include "motioncue/files/read_file.hpp"
 #include "motioncue/files/yaml_duplicates.hpp"
 
@@ -45,7 +46,7 @@ bool Args::parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a.rfind("--", 0) != 0 || !rest_.empty()) {
-      if (pos_metavar_.empty()) throw UsageError("unexpected argument '" + a + "'");
+      if (pos_metavar_.empty()) throw UsageError("unexpected argument " + files::quoted(a));
       rest_.push_back(a);
       continue;
     }
@@ -57,7 +58,7 @@ bool Args::parse(int argc, char** argv) {
       inline_value = true;
     }
     const auto it = opts_.find(a);
-    if (it == opts_.end()) throw UsageError("unknown option '" + a + "' (see --help)");
+    if (it == opts_.end()) throw UsageError("unknown option " + files::quoted(a) + " (see --help)");
     if (it->second.is_flag) {
       if (inline_value) throw UsageError(a + " takes no value");
       values_[a] = "1";
@@ -86,33 +87,34 @@ void Args::apply_config_file(const std::string& path) {
   try {
     text = files::read_regular_file(path, files::kMaxConfigBytes);
   } catch (const std::runtime_error& e) {
-    throw UsageError(e.what());
+    throw FileError(e.what());
   }
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw UsageError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+    throw FileError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
   }
-  if (!root.IsMap()) throw UsageError(path + ":1: the file must be a YAML mapping");
+  if (!root.IsMap()) throw FileError(path + ":1: the file must be a YAML mapping");
   if (const auto d = files::find_duplicate_key(root))
-    throw UsageError(path + ":" + std::to_string(d->line) + ": " + d->key +
-                     ": duplicate key (first on line " + std::to_string(d->first_line) + ")");
+    throw FileError(path + ":" + std::to_string(d->line) + ": " + files::quoted(d->key) +
+                    ": duplicate key (first on line " + std::to_string(d->first_line) + ")");
   for (auto it = root.begin(); it != root.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    const std::string line = std::to_string(it->first.Mark().line + 1);
+    // A key is echoed only as a name it could be: an unknown one, quoted in part (a file that
+    // is no configuration, /etc/shadow say, is not shown).
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string();
+    const std::string at = path + ":" + std::to_string(it->first.Mark().line + 1) + ": ";
     const auto o = opts_.find("--" + key);
     if (o == opts_.end() || key == "help" || key == "version" || key == "config")
-      throw UsageError(path + ":" + line + ": " + key + ": unknown key");
-    if (!it->second.IsScalar())
-      throw UsageError(path + ":" + line + ": " + key + ": must be a single value");
+      throw FileError(at + files::quoted(key) + ": unknown key");
+    if (!it->second.IsScalar()) throw FileError(at + key + ": must be a single value");
     if (values_.count(o->first)) continue;  // the command line wins
     const std::string v = it->second.Scalar();
-    origins_[o->first] = path + ":" + line + ": " + key;
+    origins_[o->first] = at + key;
     if (o->second.is_flag) {
       if (v == "true")
         values_[o->first] = "1";
       else if (v != "false")
-        throw UsageError(path + ":" + line + ": " + key + ": must be true or false");
+        throw FileError(at + key + ": must be true or false");
     } else {
       values_[o->first] = v;
     }
@@ -135,13 +137,18 @@ std::string Args::where(const std::string& name) const {
   return it != origins_.end() ? it->second : name;
 }
 
+void Args::fail(const std::string& name, const std::string& message) const {
+  if (origins_.count(name)) throw FileError(where(name) + ": " + message);
+  throw UsageError(where(name) + ": " + message);
+}
+
 double Args::get_double(const std::string& name) const {
   const std::string s = get(name);
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-    throw UsageError(where(name) + ": '" + s + "' is not a finite number");
+    fail(name, files::quoted(s) + " is not a finite number");
   return v;
 }
 
@@ -151,8 +158,8 @@ long Args::get_int(const std::string& name, long lo, long hi) const {
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
-    throw UsageError(where(name) + ": '" + s + "' is not a whole number in [" + std::to_string(lo) +
-                     ", " + std::to_string(hi) + "]");
+    fail(name, files::quoted(s) + " is not a whole number in [" + std::to_string(lo) + ", " +
+                   std::to_string(hi) + "]");
   return v;
 }
 

@@ -1,5 +1,7 @@
 #include "motioncue/dds/participant.hpp"
 
+#include "motioncue/files/quote.hpp"
+
 #include <arpa/inet.h>
 #include <unistd.h>
 
@@ -131,16 +133,23 @@ std::string Participant::sender_of(const eprosima::fastdds::dds::SampleInfo& inf
   return it != ids_->by_prefix.end() ? it->second : "unknown";
 }
 
-Participant::Participant(const ParticipantOptions& o)
-    : ids_(std::make_unique<Identities>()), reliable_(o.reliable_streams) {
+namespace {
+
+const char* profile_of(Transport t) {
+  return t == Transport::kUdpLoopback   ? "loopback_udp"
+         : t == Transport::kShmLoopback ? "loopback_shm"
+                                        : "lan";
+}
+
+// The participant's QoS as `o` asks for it: the profile from the XML file, discovery, and the
+// security plugins with the role's files (each checked). Throws std::runtime_error with a reason.
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
   if (o.domain < 0 || o.domain > 101)
     throw std::runtime_error("domain " + std::to_string(o.domain) + " is not in 0..101");
   auto* factory = DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(o.qos_file) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(o.qos_file + ": cannot load the QoS profiles");
-  const char* profile = o.transport == Transport::kUdpLoopback   ? "loopback_udp"
-                        : o.transport == Transport::kShmLoopback ? "loopback_shm"
-                                                                 : "lan";
+  const char* profile = profile_of(o.transport);
   eprosima::fastdds::dds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw std::runtime_error(std::string("no participant profile ") + profile + " in " +
@@ -163,6 +172,13 @@ Participant::Participant(const ParticipantOptions& o)
   if (!o.security_dir.empty()) {
     const SecurityFiles f = security_files(o.security_dir, o.role);
     auto& props = qos.properties().properties();
+    // A dds.sec.* property of the profile would take precedence over these (one naming no
+    // authentication plugin turns security off): under --security the profile may have none.
+    for (const auto& prop : props)
+      if (prop.name().rfind("dds.sec.", 0) == 0)
+        throw std::runtime_error(o.qos_file + ": profile " + profile + " sets " +
+                                 files::quoted(prop.name(), 64) +
+                                 ": security properties come from --security alone");
     auto set = [&](const std::string& name, const std::string& value) {
       props.emplace_back(name, value);
     };
@@ -177,8 +193,22 @@ Participant::Participant(const ParticipantOptions& o)
     set(access + "governance", "file://" + f.governance);
     set(access + "permissions", "file://" + f.permissions);
     set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
-    secure_ = true;
   }
+  return qos;
+}
+
+}  // namespace
+
+void check_options(const ParticipantOptions& o) {
+  participant_qos(o);
+}
+
+Participant::Participant(const ParticipantOptions& o)
+    : ids_(std::make_unique<Identities>()), reliable_(o.reliable_streams) {
+  eprosima::fastdds::dds::DomainParticipantQos qos = participant_qos(o);
+  const char* profile = profile_of(o.transport);
+  auto* factory = DomainParticipantFactory::get_instance();
+  secure_ = !o.security_dir.empty();
   qos.name(o.name);
   p_ = factory->create_participant(o.domain, qos, ids_.get(),
                                    eprosima::fastdds::dds::StatusMask::none());

@@ -18,6 +18,7 @@
 #include <random>
 
 #include "motioncue/config/config_error.hpp"
+#include "motioncue/files/quote.hpp"
 
 namespace motioncue::service {
 
@@ -33,24 +34,23 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   o.name = name;
   const std::string streams = args.get("--streams");
   if (streams != "best-effort" && streams != "reliable")
-    throw cli::UsageError(args.where("--streams") + ": '" + streams +
-                          "' is not best-effort or reliable");
+    args.fail("--streams", files::quoted(streams) + " is not best-effort or reliable");
   o.reliable_streams = streams == "reliable";
   try {
     o.transport = bus::parse_transport(args.get("--transport"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(args.where("--transport") + ": " + e.what());
+    args.fail("--transport", e.what());
   }
   try {
     if (args.has("--discovery-server"))
       o.discovery_servers = bus::parse_servers(args.get("--discovery-server"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(args.where("--discovery-server") + ": " + e.what());
+    args.fail("--discovery-server", e.what());
   }
   try {
     if (args.has("--peers")) o.peers = bus::parse_peers(args.get("--peers"));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(args.where("--peers") + ": " + e.what());
+    args.fail("--peers", e.what());
   }
   if ((!o.discovery_servers.empty() || !o.peers.empty()) && o.transport != bus::Transport::kLan)
     throw cli::UsageError("--discovery-server and --peers are for --transport lan");
@@ -72,7 +72,7 @@ std::vector<int> requested_cpus(const cli::Args& args) {
   try {
     return parse_cpu_list(args.get("--cpus"), static_cast<int>(count));
   } catch (const std::runtime_error& e) {
-    throw cli::UsageError(args.where("--cpus") + ": " + e.what());
+    args.fail("--cpus", e.what());
   }
 }
 
@@ -88,6 +88,12 @@ std::string default_role(const std::string& executable) {
 int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
                  const std::function<void(cli::Args&)>& declare,
                  const std::function<int(cli::Args&)>& run) {
+  return service_main(argc, argv, name, summary, declare, run, nullptr);
+}
+
+int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
+                 const std::function<void(cli::Args&)>& declare,
+                 const std::function<int(cli::Args&)>& run, const Check& check) {
   try {
     cli::Args args(name, summary);
     args.option("--domain", "N", "DDS domain id, 0..101", "0")
@@ -113,13 +119,16 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
         .option("--cpus", "LIST",
                 "run on these CPUs only, e.g. 0 or 0-1 (one computer: the chain on one CPU wakes "
                 "without cross-CPU interrupts)");
-    args.flag("--check", "check the options (and --config's file) and exit: 0 when valid");
+    args.flag("--check",
+              "check the options, --config's file and every file the service loads, and exit: 0 "
+              "valid, 1 bad configuration, 2 bad usage");
     declare(args);
     if (!args.parse(argc, argv)) return 0;
     if (args.has("--config")) args.apply_config_file(args.get("--config"));
-    if (args.has("--check")) {
-      participant_options(args, name);  // throws a UsageError on what it finds wrong
-      requested_cpus(args);  // throws a UsageError on a list naming no CPU of this computer
+    if (args.has("--check")) {  // what run() would refuse at its start, without a participant
+      bus::check_options(participant_options(args, name));  // QoS file, security files too
+      requested_cpus(args);    // throws a UsageError on a list naming no CPU of this computer
+      if (check) check(args);  // every file the service loads, validated as at start
       std::printf("%s: options valid\n", name.c_str());
       return 0;
     }
@@ -140,7 +149,7 @@ std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
   const auto number = [&](const std::string& item, const std::string& digits) {
     if (digits.empty() || digits.size() > 4 ||
         digits.find_first_not_of("0123456789") != std::string::npos)
-      throw std::runtime_error("'" + item + "' is not a CPU number or range N-M");
+      throw std::runtime_error(files::quoted(item) + " is not a CPU number or range N-M");
     const int n = std::stoi(digits);
     if (n >= cpu_count)
       throw std::runtime_error("CPU " + digits + " does not exist (this computer has " +
@@ -156,7 +165,7 @@ std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
     const std::size_t dash = item.find('-');
     const int lo = number(item, item.substr(0, dash));
     const int hi = dash == std::string::npos ? lo : number(item, item.substr(dash + 1));
-    if (hi < lo) throw std::runtime_error("'" + item + "' is an empty range");
+    if (hi < lo) throw std::runtime_error(files::quoted(item) + " is an empty range");
     for (int c = lo; c <= hi; ++c) cpus.push_back(c);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -284,7 +293,7 @@ void raise_loop_priority(const cli::Args& args, const std::string& name, int pri
 
 double nominal_step(const cli::Args& args) {
   const double rate = args.get_double("--rate");
-  if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
+  if (!(rate > 0)) args.fail("--rate", "must be > 0");
   return 1.0 / rate;
 }
 

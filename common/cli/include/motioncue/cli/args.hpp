@@ -15,6 +15,12 @@ class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// An error in --config's file (or a value taken from it): bad configuration, not bad usage (exit
+// 1, not 2). Its message names the file, the line and the key.
+class FileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class Args {
  public:
@@ -42,6 +48,9 @@ class Args {
   // How to name an option in an error about its value: "FILE:LINE: key" when the value came
   // from --config's file, else "--name".
   std::string where(const std::string& name) const;
+  // Throws the error for option `name`'s value: "WHERE: message", a FileError when the value came
+  // from --config's file, else a UsageError.
+  [[noreturn]] void fail(const std::string& name, const std::string& message) const;
   std::string help() const;
 
  private:

@@ -133,6 +133,11 @@ struct SecurityFiles {
 };
 SecurityFiles security_files(const std::string& dir, const std::string& role);
 
+// Everything a Participant would check of `o` before it creates one: the domain, the QoS file
+// and its profile, discovery, and the security files (and no dds.sec.* property in the profile
+// under --security). Throws std::runtime_error with a reason. For --check.
+void check_options(const ParticipantOptions& o);
+
 class Participant {
  public:
   explicit Participant(const ParticipantOptions& o);

@@ -1,6 +1,7 @@
 // What every motioncue service shares: the common options (--domain, --config, --qos,
 // --transport), the participant built from them, and main()'s error handling and exit codes
-// (0 done, 1 bad configuration or runtime failure, 2 bad usage).
+// (0 done, 1 bad configuration (a file, or a value from --config's file) or runtime failure, 2
+// bad usage).
 #pragma once
 
 #include <cstdint>
@@ -28,6 +29,12 @@ std::string default_role(const std::string& executable);
 int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
                  const std::function<void(cli::Args&)>& declare,
                  const std::function<int(cli::Args&)>& run);
+// The same with --check doing what the service does before its participant: `check` loads and
+// validates every file and value run() would (the same functions), throwing what run() throws.
+using Check = std::function<void(const cli::Args&)>;
+int service_main(int argc, char** argv, const std::string& name, const std::string& summary,
+                 const std::function<void(cli::Args&)>& declare,
+                 const std::function<int(cli::Args&)>& run, const Check& check);
 
 // --realtime, SCHED_FIFO priorities (documented in the README). Every Fast DDS thread of a
 // real-time service runs at kDdsPriority: with no data sharing, samples arrive on the
