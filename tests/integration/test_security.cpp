@@ -3,6 +3,8 @@
 // cannot command the base, neither with its own permissions nor with forged ones.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "AircraftMotionPubSubTypes.h"
@@ -225,6 +227,37 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
   EXPECT_TRUE(
       platform.wait_for("from instructor (says motioncue-console ", std::chrono::seconds(5)))
       << platform.output();
+}
+
+// Security cannot fail open: a dds.sec.* property in the QoS profile would take precedence over
+// the ones --security sets (dds.sec.auth.plugin=none turned authentication off, and the platform
+// obeyed an unauthenticated emergency stop). Under --security such a profile is refused, at start
+// and by --check, naming the property.
+TEST(Security, AQosProfileWithASecurityPropertyIsRefused) {
+  Suite s(66, "sec_props");
+  const std::string pki = make_pki(s);
+  std::ifstream in(kConfigs + "/qos/motioncue.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string anchor = "<participant profile_name=\"loopback_udp\">\n      <rtps>";
+  const std::size_t at = xml.find(anchor);
+  ASSERT_NE(at, std::string::npos);
+  xml.insert(at + anchor.size(),
+             "<propertiesPolicy><properties><property><name>dds.sec.auth.plugin</name>"
+             "<value>none</value></property></properties></propertiesPolicy>");
+  const std::string qos = s.dir() + "/open.xml";
+  std::ofstream(qos) << xml;
+  for (const char* extra : {"", " --check"}) {
+    const CommandResult r = run_command(bin("motioncue-platform") + " --domain 66 --security " +
+                                        pki + " --qos " + qos + extra);
+    EXPECT_EQ(r.exit_code, 1) << extra << ": " << r.output;
+    EXPECT_NE(r.output.find("sets 'dds.sec.auth.plugin': security properties come from "
+                            "--security alone"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("ready"), std::string::npos) << r.output;
+  }
+  // Without --security the same file is only a QoS file (nothing to override).
+  EXPECT_EQ(run_command(bin("motioncue-platform") + " --qos " + qos + " --check").exit_code, 0);
 }
 
 }  // namespace
