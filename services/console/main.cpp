@@ -431,7 +431,7 @@ class Station {
           reason, 3,
           "the " + who + " accepted it, but in 5 s " + not_shown(view()) + " (not carried out)");
     last_ack_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
-    return finish(reason, answer->accepted ? 0 : 1, answer->reason);
+    return finish(reason, answer->accepted ? 0 : 1, files::escaped(answer->reason, 200));
   }
   // Who writes the state beside the followed writer, if anyone does.
   template <class T, class PST>
@@ -614,6 +614,9 @@ std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock
   if (v.have_platform) peer_unseen("platform", service::text_of(v.platform.unseen()));
   if (v.have_phase) peer_unseen("flight", v.phase.unseen());
   if (v.have_status) peer_unseen("washout", v.status.unseen());
+  // Every text here came off the wire: no control character reaches the terminal.
+  for (service::BarItem& item : items)
+    item.full = files::escaped(item.full, 400), item.brief = files::escaped(item.brief, 120);
   return items;
 }
 
@@ -727,8 +730,8 @@ int do_store(Station& st, const std::string& path, bool force, std::ostream& out
       if (c.what().rfind("set ", 0) == 0)
         since.clear();
       else
-        since.push_back("  " + c.what() + " by " + c.source() + " at " +
-                        clock_text(c.wall_time_ns()));
+        since.push_back("  " + files::escaped(c.what(), 200) + " by " +
+                        files::escaped(c.source(), 64) + " at " + clock_text(c.wall_time_ns()));
     }
     f.notes.insert(f.notes.end(), since.begin(), since.end());
   }
@@ -795,8 +798,9 @@ int do_history(Station& st, std::ostream& out) {
   const View v = st.view();
   if (v.supervisor.history().empty()) out << "no change since the supervisor started\n";
   for (const auto& c : v.supervisor.history())
-    out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  " << c.what() << "  by "
-        << c.who() << " (says " << c.source() << ")\n";
+    out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  "
+        << files::escaped(c.what(), 200) << "  by " << files::escaped(c.who(), 64) << " (says "
+        << files::escaped(c.source(), 64) << ")\n";
   return 0;
 }
 

@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <mutex>
 #include <regex>
 #include <thread>
 
+#include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/dds/participant.hpp"
@@ -242,6 +244,64 @@ TEST(Spoofing, AStateSpooferNeverHidesADeadPlatform) {
   std::this_thread::sleep_for(std::chrono::seconds(3));
   EXPECT_NE(t.first_line().find("MOTION ?"), std::string::npos) << t.first_line();
   t.type("q");
+}
+
+// Text from the wire, 100 kB long and with ESC, BEL and newlines in it (a forged log line after
+// the newline), through the flight command's scenario and source and the motion command's
+// source: the logs and the states get it bounded and escaped, with no control character.
+TEST(Spoofing, HugeAndControlTextFromTheWireIsBoundedAndEscaped) {
+  Suite s(67, "wire_text");
+  Child& platform = s.start_ready("platform", {});
+  Child& flight = s.start_ready("flight", {"--scenario", s.short_scenario(), "--repeat"});
+  bus::Participant foreign(test_participant(67, "foreign"));
+  bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> motion(
+      foreign, bus::topic::kMotionCommand, "command");
+  bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flights(
+      foreign, bus::topic::kFlightCommand, "command");
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase_in(
+      foreign, bus::topic::kFlightPhase, "state");
+  const auto eventually = [](const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    do {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (std::chrono::steady_clock::now() < end);
+    return false;
+  };
+  ASSERT_TRUE(eventually([&] { return motion.matched() >= 1 && flights.matched() >= 1; }));
+  const std::string nasty =
+      "x\x1b[2J\a\nmotioncue-platform: FORGED -> ENGAGED\n" + std::string(100'000, 'y');
+  msg::MotionCommand mc;
+  mc.id(7);
+  mc.kind(static_cast<msg::MotionCommandKind>(99));  // refused: changes nothing
+  mc.source(nasty);
+  motion.write(mc);
+  msg::FlightCommand fc;
+  fc.id(8);
+  fc.kind(msg::FlightCommandKind::SCENARIO);
+  fc.scenario(nasty);  // no such file: refused, with the name in the reason
+  fc.source(nasty);
+  flights.write(fc);
+  msg::FlightPhase ph;
+  ASSERT_TRUE(eventually([&] { return phase_in.take(ph) && ph.last_command_id() == 8; }));
+  EXPECT_FALSE(ph.last_command_accepted());
+  EXPECT_LE(ph.last_command_reason().size(), 4u * 200 + 40) << "bounded on the wire";
+  const auto clean = [](const std::string& text) {
+    for (char c : text)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == 0x7f) return false;
+    return true;
+  };
+  EXPECT_TRUE(clean(ph.last_command_reason())) << ph.last_command_reason();
+  ASSERT_TRUE(platform.wait_for("motion command 7 from", std::chrono::seconds(5)));
+  ASSERT_TRUE(flight.wait_for("command 8 refused", std::chrono::seconds(5))) << flight.output();
+  for (const Child* c : {&platform, &flight}) {
+    const std::string log = c->output();
+    EXPECT_TRUE(clean(log)) << "a control character in the log";
+    EXPECT_EQ(log.find("\nmotioncue-platform: FORGED"), std::string::npos) << "a forged line";
+    EXPECT_EQ(log.find(std::string(200, 'y')), std::string::npos) << "unbounded";
+    EXPECT_NE(log.find("x\\x1b[2J\\x07\\x0amotioncue-platform: FORGE"), std::string::npos)
+        << log.substr(0, 2000);
+  }
 }
 
 }  // namespace
