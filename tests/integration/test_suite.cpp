@@ -580,6 +580,41 @@ TEST(Suite, ProcessesKilledLeaveNothingInDevShm) {
   EXPECT_EQ(r.output, "") << "data-sharing segments made since the test started";
 }
 
+// A suite over shared memory killed with SIGKILL leaves Fast DDS's files in /dev/shm (3.3 MB of
+// them); the next start reclaims them (nothing holds their locks), and a clean stop reclaims what
+// its own peers left. After two more runs nothing made since the test started is left. (No other
+// test uses the shared-memory transport, so every such file is this test's.)
+TEST(Suite, AKilledSharedMemorySuiteLeavesNothingOnceRunAgain) {
+  const auto since = std::chrono::duration_cast<std::chrono::seconds>(
+                         std::chrono::system_clock::now().time_since_epoch())
+                         .count() -
+                     1;
+  const auto left = [since] {
+    const CommandResult r =
+        run_command("find /dev/shm -maxdepth 1 -name '*fastrtps_*' -newermt '@" +
+                    std::to_string(since) + "' | wc -l");
+    return std::stoi(r.output);
+  };
+  Suite s(68, "shm_kill");
+  const std::string scenario = s.periodic_scenario();
+  const auto run_until_flying = [&](const std::string& out) -> Child& {
+    Child& c = s.start("suite", {"--transport", "shm", "--scenario", scenario, "--out", out});
+    EXPECT_TRUE(c.wait_for("ENGAG", std::chrono::seconds(40))) << c.output();
+    return c;
+  };
+  run_until_flying(s.dir() + "/run1").kill9();
+  const int after_kill = left();
+  std::printf("files a SIGKILL left in /dev/shm: %d\n", after_kill);
+  EXPECT_GT(after_kill, 0) << "nothing to reclaim: the test would show nothing";
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // past the reclaim's age guard
+  Child& second = run_until_flying(s.dir() + "/run2");
+  EXPECT_TRUE(second.output().find("motioncue-suite: reclaimed ") != std::string::npos)
+      << second.output();
+  second.stop(std::chrono::seconds(20));
+  run_until_flying(s.dir() + "/run3").stop(std::chrono::seconds(20));
+  EXPECT_EQ(left(), 0) << run_command("ls -la /dev/shm").output;
+}
+
 // The platform's local stop input (a hardwired button on its own computer): pressed, the base
 // stops and refuses to engage, whatever comes over DDS; released, it engages again; a stop input
 // that cannot be read counts as pressed.

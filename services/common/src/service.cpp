@@ -19,6 +19,7 @@
 
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/files/quote.hpp"
+#include "motioncue/service/shm_reclaim.hpp"
 
 namespace motioncue::service {
 
@@ -74,6 +75,14 @@ std::vector<int> requested_cpus(const cli::Args& args) {
   } catch (const std::runtime_error& e) {
     args.fail("--cpus", e.what());
   }
+}
+
+// Fast DDS's shared-memory files that no live process holds (service::reclaim_stale_shm), said.
+void reclaim_shm(const std::string& name) {
+  const ShmReclaimed r = reclaim_stale_shm();
+  if (r.segments + r.ports > 0)
+    std::printf("%s: reclaimed %d shared-memory segments and %d ports of processes gone\n",
+                name.c_str(), r.segments, r.ports);
 }
 
 }  // namespace
@@ -134,7 +143,10 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
     }
     apply_cpu_affinity(args, name);
     bus::install_shutdown_handlers();
-    return run(args);
+    if (args.get("--transport") == "shm") reclaim_shm(name);  // what killed processes left
+    const int rc = run(args);
+    if (args.get("--transport") == "shm") reclaim_shm(name);  // what this run's peers left
+    return rc;
   } catch (const cli::UsageError& e) {
     std::cerr << name << ": " << e.what() << "\n";
     return 2;
