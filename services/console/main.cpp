@@ -522,8 +522,10 @@ struct Alarms {
   bool muted = false;                          // the rate-limiting bell
   bool was_fault = false, was_lost = false;
   std::uint64_t writer_alarms = 0;  // the view's writer alarms seen
+  std::string refused;              // the washout's last refusal of targets, seen
   bool active() const { return raised > acknowledged; }
-  // Raises an alarm on a new fault of the base or a platform gone silent.
+  // Raises an alarm on a new fault of the base, a platform gone silent, an alarm about a state's
+  // writers, or targets the washout refused (from a second writer, or invalid).
   void update(const View& v, Clock::time_point now) {
     const bool fault =
         v.have_platform && static_cast<platform::Mode>(v.platform.mode()) == platform::Mode::kFault;
@@ -536,6 +538,13 @@ struct Alarms {
     if (lost && !was_lost) {
       ++raised;
       text = "ALARM platform lost at " + clock_text(wall_now_ns());
+    }
+    if (v.have_status && v.status.rejected_reason() != refused) {
+      refused = v.status.rejected_reason();
+      if (!refused.empty()) {
+        ++raised;
+        text = "ALARM the washout refused targets at " + clock_text(wall_now_ns()) + ": " + refused;
+      }
     }
     if (v.writer_alarms > writer_alarms) {
       ++raised;
@@ -614,6 +623,8 @@ std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock
   if (v.have_platform) peer_unseen("platform", service::text_of(v.platform.unseen()));
   if (v.have_phase) peer_unseen("flight", v.phase.unseen());
   if (v.have_status) peer_unseen("washout", v.status.unseen());
+  if (v.have_status && !v.status.rejected_reason().empty())
+    items.push_back({"WASHOUT REFUSED " + v.status.rejected_reason(), "WASHOUT REFUSED", 2});
   // Every text here came off the wire: no control character reaches the terminal.
   for (service::BarItem& item : items)
     item.full = files::escaped(item.full, 400), item.brief = files::escaped(item.brief, 120);

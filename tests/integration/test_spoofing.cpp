@@ -14,6 +14,7 @@
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
+#include "config_files.hpp"
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/platform/motion_base.hpp"
 #include "suite_fixture.hpp"
@@ -302,6 +303,59 @@ TEST(Spoofing, HugeAndControlTextFromTheWireIsBoundedAndEscaped) {
     EXPECT_NE(log.find("x\\x1b[2J\\x07\\x0amotioncue-platform: FORGE"), std::string::npos)
         << log.substr(0, 2000);
   }
+}
+
+// Parameter targets straight to the washout from a foreign writer (in bounds, a far higher
+// revision): refused, with the writer in the washout's status and log, shown on the console's bar;
+// the supervisor keeps control (its next change is taken).
+TEST(Spoofing, ForeignParameterTargetsAreRefusedAndTheSupervisorKeepsControl) {
+  Suite s(69, "foreign_targets");
+  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  Child& washout = s.start_ready("washout", {"--params", washout_config("AW4G")});
+  bus::Participant foreign(test_participant(69, "foreign"));
+  bus::Reader<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_in(
+      foreign, bus::topic::kParamTargets, "state");
+  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status_in(
+      foreign, bus::topic::kParamStatus, "state");
+  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
+      foreign, bus::topic::kParamTargets, "state");
+  const auto eventually = [](const std::function<bool()>& done) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    do {
+      if (done()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (std::chrono::steady_clock::now() < end);
+    return false;
+  };
+  msg::ParamTargets valid;
+  ASSERT_TRUE(eventually([&] { return targets_in.take(valid); }));
+  ASSERT_TRUE(eventually([&] { return targets_out.matched() >= 1; }));  // the washout
+  msg::ParamTargets spoof = valid;
+  spoof.revision(valid.revision() + 1000);
+  spoof.set_name("FOREIGN-TARGETS");
+  spoof.header().seq(1);
+  targets_out.write(spoof);
+  msg::ParamStatus st;
+  ASSERT_TRUE(eventually([&] {
+    return status_in.take(st) &&
+           st.rejected_reason().find(follow::writer_text(targets_out.id())) != std::string::npos;
+  })) << "the washout did not refuse the foreign targets, naming their writer";
+  EXPECT_NE(st.set_name(), "FOREIGN-TARGETS");
+  EXPECT_EQ(st.target_revision(), valid.revision());
+  EXPECT_TRUE(washout.wait_for("refused: the targets are the supervisor's writer's",
+                               std::chrono::seconds(5)))
+      << washout.output();
+  const CommandResult bar = run_command(console(69, "status"));
+  EXPECT_NE(bar.output.find("WASHOUT REFUSED revision " + std::to_string(spoof.revision())),
+            std::string::npos)
+      << bar.output;
+  // The supervisor keeps control: its next change is taken.
+  const CommandResult set = run_command(console(69, "set sway_roll.G1 4"));
+  EXPECT_EQ(set.exit_code, 0) << set.output;
+  ASSERT_TRUE(eventually([&] {
+    return status_in.take(st) && st.target_revision() == valid.revision() + 1 &&
+           st.rejected_reason().empty();
+  })) << "the supervisor's change was not taken";
 }
 
 }  // namespace
