@@ -200,6 +200,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
 }
 
 int run(cli::Args& args) {
+  service::refuse_secure_discovery_server(args);  // before any service it starts
   const double seconds = args.get_double("--seconds"), rate = args.get_double("--rate");
   if (!(seconds > 0) || !(rate > 0)) throw cli::UsageError("--seconds and --rate must be > 0");
   const int domain = static_cast<int>(args.get_int("--domain", 0, 100));

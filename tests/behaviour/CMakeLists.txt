@@ -6,4 +6,5 @@ motioncue_test(test_omct_tool SOURCES test_omct_tool.cpp LIBS motioncue_offline 
 add_dependencies(test_omct_tool motioncue-omct motioncue-offline)
 motioncue_test(test_check SOURCES test_check.cpp)
 add_dependencies(test_check motioncue-platform motioncue-flight motioncue-washout motioncue-actuators
-                 motioncue-supervisor)
+                 motioncue-supervisor motioncue-record motioncue-console motioncue-suite
+                 motioncue-bench)

@@ -159,5 +159,32 @@ TEST_F(Check, ABadConfigFileExitsOneAndQuotesAtMostFortyBytes) {
       << o.output;
 }
 
+// Fast DDS 2.9.1 has no secure discovery server: a secured client of one aborts on an assertion.
+// Every executable refuses the combination before it makes a participant, naming --peers.
+TEST_F(Check, EveryExecutableRefusesADiscoveryServerWithSecurity) {
+  const std::string opts =
+      " --transport lan --discovery-server 127.0.0.1:11811 --security " + dir_ + " ";
+  for (const char* exe : {"flight", "washout", "actuators", "platform", "supervisor", "record",
+                          "console", "suite", "bench"}) {
+    for (const char* how : {"--check", ""}) {
+      const CommandResult r =
+          run_command("timeout 20 " + bin(std::string("motioncue-") + exe) + opts + how);
+      EXPECT_EQ(r.exit_code, 2) << exe << " " << how << ": " << r.output;
+      EXPECT_NE(r.output.find("cannot be used with --security"), std::string::npos)
+          << exe << ": " << r.output;
+      EXPECT_NE(r.output.find("--peers"), std::string::npos) << exe << ": " << r.output;
+      EXPECT_EQ(r.output.find("Assertion"), std::string::npos) << exe << ": " << r.output;
+    }
+  }
+  // From --config's file it is bad configuration (exit 1), named by file and line.
+  const std::string cfg = file(
+      "secure.yaml", "transport: lan\ndiscovery-server: 127.0.0.1:11811\nsecurity: " + dir_ + "\n");
+  const CommandResult r = run_command(bin("motioncue-platform") + " --config " + cfg + " --check");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("secure.yaml:2: discovery-server: cannot be used with --security"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace motioncue::test

@@ -33,6 +33,9 @@ integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # both tests' bases fault at the same moment.
 integration_test(test_realtime LOCK realtime_load)
 integration_test(test_computers LOCK realtime_load)
-integration_test(test_security)
+# The secured suite runs every real-time service too, at twice the CPU of an unsecured one: beside a
+# computers' test (three suites in namespaces) its servo loop was held up past the watchdog once
+# ("servo loop stalled", the flight 70 ms late) in a ctest -j2 --repeat run. It takes their lock.
+integration_test(test_security LOCK realtime_load)
 integration_test(test_deploy TIMEOUT 120)
 integration_test(test_spoofing)

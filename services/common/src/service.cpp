@@ -28,6 +28,13 @@ std::string config_dir() {
   return MOTIONCUE_DEFAULT_CONFIG_DIR;
 }
 
+void refuse_secure_discovery_server(const cli::Args& args) {
+  if (args.has("--security") && args.has("--discovery-server"))
+    args.fail("--discovery-server",
+              "cannot be used with --security (Fast DDS 2.9.1 has no secure discovery server): "
+              "discover with --peers ADDR[,ADDR...] or by multicast");
+}
+
 bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name) {
   bus::ParticipantOptions o;
   o.domain = static_cast<int>(args.get_int("--domain", 0, 101));
@@ -58,6 +65,7 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   if (args.has("--security")) {
     o.security_dir = args.get("--security");
     o.role = args.has("--role") ? args.get("--role") : default_role(name);
+    refuse_secure_discovery_server(args);
   } else if (args.has("--role")) {
     throw cli::UsageError("--role is for --security");
   }

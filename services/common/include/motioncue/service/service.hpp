@@ -20,6 +20,11 @@ std::string config_dir();
 
 bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name);
 
+// Fast DDS 2.9.1 has no secure discovery server (2.10 brought it): every client of one with
+// security on aborts on an assertion (SecurityManager::encode_rtps_message). So --security with
+// --discovery-server is refused (Args::fail), naming --peers, before any participant exists.
+void refuse_secure_discovery_server(const cli::Args& args);
+
 // The security role an executable takes by default: motioncue-console and motioncue-suite
 // "instructor", motioncue-record "recorder", every other motioncue-NAME "NAME".
 std::string default_role(const std::string& executable);
