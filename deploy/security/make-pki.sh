@@ -1,12 +1,26 @@
 #!/usr/bin/env bash
-# Creates what DDS Security needs for a motioncue deployment, under DIR:
-#   DIR/ca.pem, DIR/ca.key           one CA (ECDSA P-256) for identities and permissions
-#   DIR/governance.xml, .p7s         the domain's rules, signed by the CA
-#   DIR/ROLE/cert.pem, key.pem       each role's identity (subject O=motioncue, CN=ROLE)
-#   DIR/ROLE/permissions.xml, .p7s   what the role may publish and subscribe, signed
-# for the roles flight, washout, actuators, platform, supervisor, instructor, recorder and
-# bench (motioncue-bench: it plays the flight and reads the platform's state; keep its key off
-# a simulator's network).
+# The PKI of a motioncue deployment (DDS Security), kept in one offline directory that no service
+# reads; each computer gets a bundle of what it needs.
+#
+#   make-pki.sh [init] DIR [--streams sign|encrypt] [--domains MIN-MAX] [--days N]
+#                          [--role-days N] [--force]
+#       The CA (ECDSA P-256, v3, with a database: DIR/ca/), the signed governance and, for each
+#       role, a v3 identity certificate (O=motioncue, CN=ROLE; CA:FALSE), its key and its signed
+#       permissions; DIR/crl.pem, the revocation list. The flags are recorded in DIR/pki.conf. A
+#       run again adds what is missing and changes nothing else; one that would change the flags
+#       (downgrade the streams' protection, other domains or validity) refuses without --force.
+#   make-pki.sh bundle DIR OUT ROLE...
+#       What one computer needs for the roles it runs: OUT/ca.pem, governance.p7s, crl.pem and
+#       OUT/ROLE/{cert.pem,key.pem,permissions.p7s}. Never the CA's key.
+#   make-pki.sh revoke DIR ROLE     revoke the role's certificate; DIR/crl.pem anew
+#   make-pki.sh rotate DIR ROLE     revoke it, and a new key and certificate for the role
+#   make-pki.sh renew DIR [ROLE...] new certificates (same keys) and permissions for the roles
+#                                   (all by default), and the revocation list anew
+# After revoke, rotate or renew, copy the new bundles (and crl.pem) to the computers.
+#
+# Roles: flight, washout, actuators, platform, supervisor, instructor, recorder. The bench's
+# role (motioncue-bench: it plays the flight and reads the platform's state) is made only with
+# --bench, for a test domain: keep its key off a simulator's network.
 #
 # Governance: no participant joins without authenticating (PKI-DH) and being allowed by its
 # permissions; every RTPS message is signed (AES-GMAC: nothing unsigned is accepted);
@@ -15,49 +29,19 @@
 # pilot) the payload is encrypted; on the loop-rate streams, which carry no personal data and
 # sit on the latency path, it is only signed (with the message), unless --streams encrypt.
 #
-# Copy to each computer DIR/ca.pem, DIR/governance.p7s and the directory of each role it runs;
-# DIR/ca.key stays on the computer that made the PKI (or offline).
-#
-# Usage: deploy/security/make-pki.sh DIR [--streams sign|encrypt] [--domains MIN-MAX] [--days N]
+# Usage: deploy/security/make-pki.sh [init] DIR [--streams sign|encrypt] [--domains MIN-MAX] [--days N] [--role-days N] [--bench] [--force] | bundle DIR OUT ROLE... | revoke DIR ROLE | rotate DIR ROLE | renew DIR [ROLE...]
 set -euo pipefail
 
 usage() {
   sed -n 's/^# Usage: //p' "$0" >&2
   exit 2
 }
-[ $# -ge 1 ] || usage
-dir=$1
-shift
-streams=sign
-domains=0-101
-days=3650
-while [ $# -gt 0 ]; do
-  case $1 in
-    --streams) streams=${2:-}; shift 2 ;;
-    --domains) domains=${2:-}; shift 2 ;;
-    --days) days=${2:-}; shift 2 ;;
-    *) usage ;;
-  esac
-done
-# "sign": the stream payloads in clear inside RTPS messages that are signed whole (the
-# governance's rtps_protection_kind). A payload signed on its own (data_protection_kind SIGN)
-# is not decoded by Fast DDS 2.9.1's readers ("Error decoding encoded payload" for every
-# sample), so it is not used.
-case $streams in
-  sign) stream_kind=NONE ;;
-  encrypt) stream_kind=ENCRYPT ;;
-  *) echo "make-pki.sh: --streams: '$streams' is not sign or encrypt" >&2; exit 2 ;;
-esac
-if ! [[ $domains =~ ^([0-9]+)-([0-9]+)$ ]] || [ "${BASH_REMATCH[1]}" -gt "${BASH_REMATCH[2]}" ]; then
-  echo "make-pki.sh: --domains: '$domains' is not MIN-MAX" >&2
-  exit 2
-fi
-dmin=${BASH_REMATCH[1]}
-dmax=${BASH_REMATCH[2]}
-command -v openssl >/dev/null || { echo "make-pki.sh: openssl is not installed" >&2; exit 1; }
+die() {
+  echo "make-pki.sh: $*" >&2
+  exit 1
+}
+command -v openssl >/dev/null || die "openssl is not installed"
 
-mkdir -p "$dir"
-umask 077
 t=motioncue
 # Topics, as the services name them (common/dds/include/motioncue/dds/participant.hpp).
 aircraft=$t/aircraft_motion phase=$t/flight_phase flightcmd=$t/flight_command
@@ -83,13 +67,84 @@ pub[recorder]=""
 sub[recorder]="$t/*"
 pub[bench]="$aircraft"
 sub[bench]="$state"
-roles=(flight washout actuators platform supervisor instructor recorder bench)
+all_roles=(flight washout actuators platform supervisor instructor recorder bench)
 
-if [ ! -f "$dir/ca.key" ]; then
+known_role() {
+  local r
+  for r in "${all_roles[@]}"; do [ "$r" = "$1" ] && return 0; done
+  return 1
+}
+
+# --- the CA and its database -------------------------------------------------------------------
+
+ca_conf() {  # DIR: the openssl ca configuration of the CA in DIR
+  cat <<EOF
+[ ca ]
+default_ca = motioncue
+[ motioncue ]
+dir = $1/ca
+database = \$dir/index.txt
+new_certs_dir = \$dir/issued
+serial = \$dir/serial
+crlnumber = \$dir/crlnumber
+default_md = sha256
+default_crl_days = 400
+policy = names
+unique_subject = no
+copy_extensions = none
+[ names ]
+organizationName = supplied
+commonName = supplied
+[ role_cert ]
+basicConstraints = critical,CA:FALSE
+keyUsage = critical,digitalSignature
+subjectKeyIdentifier = hash
+authorityKeyIdentifier = keyid
+EOF
+}
+
+make_ca() {  # DIR
+  local dir=$1
+  mkdir -p "$dir/ca/issued"
+  : >"$dir/ca/index.txt"
+  echo 1000 >"$dir/ca/serial"
+  echo 1000 >"$dir/ca/crlnumber"
+  ca_conf "$dir" >"$dir/ca/openssl.cnf"
   openssl ecparam -name prime256v1 -genkey -noout -out "$dir/ca.key"
   openssl req -new -x509 -sha256 -key "$dir/ca.key" -out "$dir/ca.pem" -days "$days" \
-    -subj "/O=motioncue/CN=motioncue CA" 2>/dev/null
-fi
+    -subj "/O=motioncue/CN=motioncue CA" \
+    -addext "basicConstraints=critical,CA:TRUE" \
+    -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
+    -addext "subjectKeyIdentifier=hash" 2>/dev/null
+}
+
+gencrl() {  # DIR
+  openssl ca -batch -config "$1/ca/openssl.cnf" -cert "$1/ca.pem" -keyfile "$1/ca.key" \
+    -gencrl -out "$1/crl.pem" 2>/dev/null
+  chmod 0644 "$1/crl.pem"
+}
+
+# A day back: a computer whose clock runs behind the one that made the PKI still accepts it.
+back=$(date -u -d "-1 day" +%Y%m%d%H%M%SZ)
+
+issue_cert() {  # DIR ROLE: a certificate for the role's key, valid role_days from a day back
+  local dir=$1 role=$2 d=$1/$2
+  openssl req -new -sha256 -key "$d/key.pem" -out "$d/cert.csr" -subj "/O=motioncue/CN=$role"
+  openssl ca -batch -config "$dir/ca/openssl.cnf" -cert "$dir/ca.pem" -keyfile "$dir/ca.key" \
+    -extensions role_cert -startdate "$back" \
+    -enddate "$(date -u -d "+$role_days days" +%Y%m%d%H%M%SZ)" -notext \
+    -in "$d/cert.csr" -out "$d/cert.pem" 2>/dev/null
+  rm -f "$d/cert.csr"
+  chmod 0644 "$d/cert.pem"
+}
+
+new_key() {  # DIR ROLE
+  mkdir -p "$1/$2"
+  chmod 0755 "$1/$2"
+  (umask 077 && openssl ecparam -name prime256v1 -genkey -noout -out "$1/$2/key.pem")
+}
+
+# --- governance and permissions ----------------------------------------------------------------
 
 topic_rule() {  # expression, data protection kind
   cat <<EOF
@@ -105,8 +160,20 @@ topic_rule() {  # expression, data protection kind
 EOF
 }
 
-{
-  cat <<EOF
+sign() {  # DIR FILE.xml: FILE.p7s, signed by the CA
+  openssl smime -sign -in "$2" -text -out "${2%.xml}.p7s" -signer "$1/ca.pem" -inkey "$1/ca.key"
+  chmod 0644 "$2" "${2%.xml}.p7s"
+}
+
+write_governance() {  # DIR
+  # "sign": the stream payloads in clear inside RTPS messages that are signed whole (the
+  # governance's rtps_protection_kind). A payload signed on its own (data_protection_kind SIGN)
+  # is not decoded by Fast DDS 2.9.1's readers ("Error decoding encoded payload" for every
+  # sample), so it is not used.
+  local stream_kind=NONE
+  [ "$streams" = encrypt ] && stream_kind=ENCRYPT
+  {
+    cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -120,35 +187,27 @@ EOF
       <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
 EOF
-  for topic in "$aircraft" "$pose" "$actuator" "$state"; do topic_rule "$topic" "$stream_kind"; done
-  topic_rule "$t/*" ENCRYPT
-  cat <<EOF
+    for topic in "$aircraft" "$pose" "$actuator" "$state"; do topic_rule "$topic" "$stream_kind"; done
+    topic_rule "$t/*" ENCRYPT
+    cat <<EOF
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
 </dds>
 EOF
-} >"$dir/governance.xml"
-openssl smime -sign -in "$dir/governance.xml" -text -out "$dir/governance.p7s" \
-  -signer "$dir/ca.pem" -inkey "$dir/ca.key"
+  } >"$1/governance.xml"
+  sign "$1" "$1/governance.xml"
+}
 
 topics_xml() {
   for topic in $1; do echo "            <topic>$topic</topic>"; done
 }
 
-# A day back: a computer whose clock runs behind the one that made the PKI still accepts it.
-not_before=$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)
-not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
-for role in "${roles[@]}"; do
-  d=$dir/$role
-  mkdir -p "$d"
-  if [ ! -f "$d/key.pem" ]; then
-    openssl ecparam -name prime256v1 -genkey -noout -out "$d/key.pem"
-    openssl req -new -sha256 -key "$d/key.pem" -out "$d/cert.csr" -subj "/O=motioncue/CN=$role"
-    openssl x509 -req -sha256 -in "$d/cert.csr" -CA "$dir/ca.pem" -CAkey "$dir/ca.key" \
-      -CAcreateserial -out "$d/cert.pem" -days "$days" 2>/dev/null
-    rm -f "$d/cert.csr"
-  fi
+write_permissions() {  # DIR ROLE: valid as long as the role's certificate
+  local d=$1/$2 role=$2
+  local not_before not_after
+  not_before=$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)
+  not_after=$(date -u -d "+$role_days days" +%Y-%m-%dT%H:%M:%S)
   {
     cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
@@ -177,10 +236,197 @@ EOF
 </dds>
 EOF
   } >"$d/permissions.xml"
-  openssl smime -sign -in "$d/permissions.xml" -text -out "$d/permissions.p7s" \
-    -signer "$dir/ca.pem" -inkey "$dir/ca.key"
-done
-# Private keys stay 0600 (give each to its service's user); the rest may be read by anyone.
-chmod 0755 "$dir" "$dir"/*/
-chmod 0644 "$dir/ca.pem" "$dir"/governance.* "$dir"/*/cert.pem "$dir"/*/permissions.*
-echo "make-pki.sh: CA, governance and identities for ${roles[*]} in $dir (streams: $streams)"
+  sign "$1" "$d/permissions.xml"
+}
+
+# --- the recorded flags ------------------------------------------------------------------------
+
+conf_line() { echo "streams=$streams domains=$domains days=$days role_days=$role_days bench=$bench"; }
+
+load_conf() {  # DIR: the flags it was made with
+  [ -f "$1/pki.conf" ] || die "$1 has no pki.conf: not a PKI made by make-pki.sh"
+  local k v
+  for kv in $(cat "$1/pki.conf"); do
+    k=${kv%%=*} v=${kv#*=}
+    case $k in
+      streams) streams=$v ;;
+      domains) domains=$v ;;
+      days) days=$v ;;
+      role_days) role_days=$v ;;
+      bench) bench=$v ;;
+    esac
+  done
+  parse_domains
+}
+
+parse_domains() {
+  if ! [[ $domains =~ ^([0-9]+)-([0-9]+)$ ]] || [ "${BASH_REMATCH[1]}" -gt "${BASH_REMATCH[2]}" ]; then
+    echo "make-pki.sh: --domains: '$domains' is not MIN-MAX" >&2
+    exit 2
+  fi
+  dmin=${BASH_REMATCH[1]}
+  dmax=${BASH_REMATCH[2]}
+}
+
+require_ca() {  # DIR: the CA's own directory (its key and database), not a bundle
+  [ -f "$1/ca.key" ] && [ -f "$1/ca/index.txt" ] ||
+    die "$1 holds no CA key and database: run this where the PKI was made (the offline directory)"
+  load_conf "$1"
+}
+
+roles_made() {
+  local r
+  for r in "${all_roles[@]}"; do
+    [ "$r" = bench ] && [ "$bench" != yes ] && continue
+    echo "$r"
+  done
+}
+
+# --- the commands ------------------------------------------------------------------------------
+
+cmd_init() {
+  [ $# -ge 1 ] || usage
+  local dir=$1 force=no
+  shift
+  streams=sign domains=0-101 days=3650 role_days=365 bench=no
+  local given=()
+  while [ $# -gt 0 ]; do
+    case $1 in
+      --streams) streams=${2:-}; given+=(streams); shift 2 ;;
+      --domains) domains=${2:-}; given+=(domains); shift 2 ;;
+      --days) days=${2:-}; given+=(days); shift 2 ;;
+      --role-days) role_days=${2:-}; given+=(role_days); shift 2 ;;
+      --bench) bench=yes; given+=(bench); shift ;;
+      --force) force=yes; shift ;;
+      *) usage ;;
+    esac
+  done
+  case $streams in
+    sign | encrypt) ;;
+    *) echo "make-pki.sh: --streams: '$streams' is not sign or encrypt" >&2; exit 2 ;;
+  esac
+  [[ $days =~ ^[0-9]+$ && $days -ge 1 ]] || { echo "make-pki.sh: --days: '$days' is not a number of days" >&2; exit 2; }
+  [[ $role_days =~ ^[0-9]+$ && $role_days -ge 1 && $role_days -le $days ]] ||
+    { echo "make-pki.sh: --role-days: '$role_days' is not 1 to --days ($days)" >&2; exit 2; }
+  parse_domains
+  if [ -f "$dir/ca.pem" ] && [ ! -f "$dir/ca.key" ]; then
+    die "$dir has ca.pem but no ca.key (a bundle, or the key moved offline): a new CA here would replace ca.pem and every certificate would fail; run make-pki.sh where ca.key is"
+  fi
+  mkdir -p "$dir"
+  chmod 0700 "$dir"
+  local wanted
+  wanted=$(conf_line)
+  if [ -f "$dir/pki.conf" ]; then
+    local had
+    had=$(cat "$dir/pki.conf")
+    if [ "$had" != "$wanted" ] && [ "$force" != yes ]; then
+      # Flags not given keep the recorded ones; any given that differ refuse.
+      local saved_given=("${given[@]}") s=$streams dm=$domains dy=$days rd=$role_days b=$bench
+      load_conf "$dir"
+      for g in "${saved_given[@]}"; do
+        case $g in
+          streams) [ "$s" = "$streams" ] || die "$dir was made with --streams $streams: refusing --streams $s without --force" ;;
+          domains) [ "$dm" = "$domains" ] || die "$dir was made with --domains $domains: refusing --domains $dm without --force" ;;
+          days) [ "$dy" = "$days" ] || die "$dir was made with --days $days: refusing --days $dy without --force" ;;
+          role_days) [ "$rd" = "$role_days" ] || die "$dir was made with --role-days $role_days: refusing --role-days $rd without --force" ;;
+          bench) bench=$b ;;
+        esac
+      done
+      wanted=$(conf_line)
+    fi
+  fi
+  local resign=no
+  [ -f "$dir/pki.conf" ] && [ "$(cat "$dir/pki.conf")" != "$wanted" ] && resign=yes
+  [ -f "$dir/ca.key" ] || { make_ca "$dir"; resign=yes; }
+  echo "$wanted" >"$dir/pki.conf"
+  [ -f "$dir/governance.p7s" ] && [ $resign = no ] || write_governance "$dir"
+  for role in $(roles_made); do
+    if [ ! -f "$dir/$role/key.pem" ]; then
+      new_key "$dir" "$role"
+      issue_cert "$dir" "$role"
+      write_permissions "$dir" "$role"
+    elif [ $resign = yes ] || [ ! -f "$dir/$role/permissions.p7s" ]; then
+      write_permissions "$dir" "$role"
+    fi
+  done
+  gencrl "$dir"
+  chmod 0644 "$dir/ca.pem"
+  echo "make-pki.sh: CA, governance and identities for $(roles_made | tr '\n' ' ')in $dir ($wanted)"
+}
+
+cmd_bundle() {
+  [ $# -ge 3 ] || usage
+  local dir=$1 out=$2
+  shift 2
+  load_conf "$dir"
+  for role in "$@"; do
+    known_role "$role" || die "no role '$role' (roles: ${all_roles[*]})"
+    [ -f "$dir/$role/key.pem" ] || die "$dir has no identity for $role"
+  done
+  mkdir -p "$out"
+  chmod 0755 "$out"
+  rm -f "$out/ca.key"
+  install -m 0644 "$dir/ca.pem" "$dir/governance.p7s" "$dir/crl.pem" "$out/"
+  [ -f "$dir/permissions_ca.pem" ] && install -m 0644 "$dir/permissions_ca.pem" "$out/"
+  for role in "$@"; do
+    mkdir -p "$out/$role"
+    chmod 0755 "$out/$role"
+    install -m 0644 "$dir/$role/cert.pem" "$dir/$role/permissions.p7s" "$out/$role/"
+    install -m 0600 "$dir/$role/key.pem" "$out/$role/"
+  done
+  echo "make-pki.sh: bundle for $* in $out (no CA key)"
+}
+
+cmd_revoke() {
+  [ $# -eq 2 ] || usage
+  local dir=$1 role=$2
+  require_ca "$dir"
+  [ -f "$dir/$role/cert.pem" ] || die "$dir has no certificate for '$role'"
+  openssl ca -batch -config "$dir/ca/openssl.cnf" -cert "$dir/ca.pem" -keyfile "$dir/ca.key" \
+    -revoke "$dir/$role/cert.pem" 2>/dev/null || die "cannot revoke $role (already revoked?)"
+  gencrl "$dir"
+  echo "make-pki.sh: $role revoked; copy $dir/crl.pem (or new bundles) to every computer"
+}
+
+cmd_rotate() {
+  [ $# -eq 2 ] || usage
+  local dir=$1 role=$2
+  require_ca "$dir"
+  known_role "$role" || die "no role '$role'"
+  if [ -f "$dir/$role/cert.pem" ]; then
+    openssl ca -batch -config "$dir/ca/openssl.cnf" -cert "$dir/ca.pem" -keyfile "$dir/ca.key" \
+      -revoke "$dir/$role/cert.pem" 2>/dev/null || true  # already revoked: fine
+  fi
+  new_key "$dir" "$role"
+  issue_cert "$dir" "$role"
+  write_permissions "$dir" "$role"
+  gencrl "$dir"
+  echo "make-pki.sh: $role has a new key and certificate (the old one revoked)"
+}
+
+cmd_renew() {
+  [ $# -ge 1 ] || usage
+  local dir=$1
+  shift
+  require_ca "$dir"
+  local roles=("$@")
+  [ ${#roles[@]} -gt 0 ] || mapfile -t roles < <(roles_made)
+  for role in "${roles[@]}"; do
+    [ -f "$dir/$role/key.pem" ] || die "$dir has no key for '$role'"
+    issue_cert "$dir" "$role"
+    write_permissions "$dir" "$role"
+  done
+  gencrl "$dir"
+  echo "make-pki.sh: renewed ${roles[*]} for $role_days days"
+}
+
+[ $# -ge 1 ] || usage
+case $1 in
+  init) shift; cmd_init "$@" ;;
+  bundle) shift; cmd_bundle "$@" ;;
+  revoke) shift; cmd_revoke "$@" ;;
+  rotate) shift; cmd_rotate "$@" ;;
+  renew) shift; cmd_renew "$@" ;;
+  -*) usage ;;
+  *) cmd_init "$@" ;;
+esac

@@ -260,5 +260,93 @@ TEST(Security, AQosProfileWithASecurityPropertyIsRefused) {
   EXPECT_EQ(run_command(bin("motioncue-platform") + " --qos " + qos + " --check").exit_code, 0);
 }
 
+// Revocation and renewal against make-pki.sh's CA database: the instructor's certificate revoked,
+// a platform started with the new revocation list refuses it (the console cannot engage, and the
+// platform carries out nothing); renewed (a new certificate for the same key), it engages again.
+TEST(Security, ARevokedInstructorCannotEngageAndARenewedCertificateCan) {
+  Suite s(70, "revoked");
+  const std::string pki = make_pki(s);
+  s.security(pki);
+  {
+    Child& platform = s.start_ready("platform", {});
+    const CommandResult before = run_command(console(s, pki, "engage"));
+    EXPECT_EQ(before.exit_code, 0) << before.output;
+    EXPECT_EQ(run_command(console(s, pki, "park")).exit_code, 0);
+    platform.stop();
+  }
+  // The instructor's computer has its bundle from before the revocation (and its old list).
+  const std::string stale = s.dir() + "/instructor-bundle";
+  ASSERT_EQ(run_command(kMakePki + " bundle " + pki + " " + stale + " instructor").exit_code, 0);
+  const CommandResult revoke = run_command(kMakePki + " revoke " + pki + " instructor");
+  ASSERT_EQ(revoke.exit_code, 0) << revoke.output;
+  // With the new list the console refuses its own identity; with the old one, the platform does.
+  const CommandResult self = run_command(console(s, pki, "status"));
+  EXPECT_EQ(self.exit_code, 1) << self.output;
+  EXPECT_NE(self.output.find("revoked?"), std::string::npos) << self.output;
+  Child& platform = s.start_ready("platform", {});
+  const CommandResult refused = run_command(console(s, stale, "engage"));
+  EXPECT_EQ(refused.exit_code, 3) << refused.output;
+  EXPECT_NE(refused.output.find("no platform to be seen"), std::string::npos) << refused.output;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(platform.output().find("motion command"), std::string::npos)
+      << "a revoked instructor's command reached the platform: " << platform.output();
+  platform.stop();
+
+  const CommandResult renew = run_command(kMakePki + " renew " + pki + " instructor");
+  ASSERT_EQ(renew.exit_code, 0) << renew.output;
+  Child& again = s.start_ready("platform", {});
+  const CommandResult engaged = run_command(console(s, pki, "engage"));
+  EXPECT_EQ(engaged.exit_code, 0) << engaged.output;
+  EXPECT_TRUE(again.wait_for("from instructor", std::chrono::seconds(5))) << again.output();
+}
+
+// The PKI's own safety: a re-run that would change its flags (downgrade the streams' protection)
+// refuses without --force; a directory holding ca.pem but not the CA's key is not made a new CA;
+// a bundle holds the roles asked for and never the CA's key; a key is taken only by the user it
+// belongs to, and not when others can read it.
+TEST(Security, ThePkiRefusesADowngradeAndABundleHoldsNoCaKey) {
+  Suite s(71, "pki_rules");
+  const std::string pki = s.dir() + "/offline";
+  ASSERT_EQ(run_command(kMakePki + " " + pki + " --streams encrypt").exit_code, 0);
+  const auto encrypts = [&] {
+    return count(run_command("cat " + pki + "/governance.xml").output, "ENCRYPT");
+  };
+  EXPECT_EQ(encrypts(), 5u);
+  EXPECT_EQ(run_command(kMakePki + " " + pki).exit_code, 0) << "a plain re-run keeps the flags";
+  EXPECT_EQ(encrypts(), 5u);
+  const CommandResult down = run_command(kMakePki + " " + pki + " --streams sign");
+  EXPECT_EQ(down.exit_code, 1) << down.output;
+  EXPECT_NE(down.output.find("refusing --streams sign without --force"), std::string::npos)
+      << down.output;
+  EXPECT_EQ(encrypts(), 5u) << "refused, yet changed";
+
+  const std::string bundle = s.dir() + "/motion-computer";
+  const CommandResult b =
+      run_command(kMakePki + " bundle " + pki + " " + bundle + " platform actuators washout");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(run_command("find " + bundle + " -name ca.key -o -name instructor").output, "");
+  EXPECT_EQ(run_command("stat -c %a " + bundle + "/platform/key.pem").output, "600\n");
+  const CommandResult again = run_command(kMakePki + " " + bundle);
+  EXPECT_EQ(again.exit_code, 1) << again.output;
+  EXPECT_NE(again.output.find("has ca.pem but no ca.key"), std::string::npos) << again.output;
+  EXPECT_NE(run_command(kMakePki + " revoke " + bundle + " platform").exit_code, 0);
+  const CommandResult ok =
+      run_command(bin("motioncue-platform") + " --domain 71 --security " + bundle + " --check");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+
+  run_command("chmod 0644 " + bundle + "/platform/key.pem");
+  const CommandResult open =
+      run_command(bin("motioncue-platform") + " --domain 71 --security " + bundle + " --check");
+  EXPECT_EQ(open.exit_code, 1) << open.output;
+  EXPECT_NE(open.output.find("is readable by others (mode 644)"), std::string::npos) << open.output;
+  run_command("chmod 0400 " + bundle + "/platform/key.pem && chown 54321 " + bundle +
+              "/platform/key.pem");
+  const CommandResult other =
+      run_command(bin("motioncue-platform") + " --domain 71 --security " + bundle + " --check");
+  EXPECT_EQ(other.exit_code, 1) << other.output;
+  EXPECT_NE(other.output.find("belongs to another user (uid 54321)"), std::string::npos)
+      << other.output;
+}
+
 }  // namespace
 }  // namespace motioncue::test

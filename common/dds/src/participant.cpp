@@ -3,12 +3,14 @@
 #include "motioncue/files/quote.hpp"
 
 #include <arpa/inet.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/common/Token.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <sstream>
@@ -86,7 +88,8 @@ SecurityFiles security_files(const std::string& dir, const std::string& role) {
                   dir + "/governance.p7s",
                   dir + "/" + role + "/cert.pem",
                   dir + "/" + role + "/key.pem",
-                  dir + "/" + role + "/permissions.p7s"};
+                  dir + "/" + role + "/permissions.p7s",
+                  ""};
   if (::access(f.permissions_ca.c_str(), F_OK) != 0) f.permissions_ca = f.ca;  // one CA for both
   for (const std::string* file :
        {&f.ca, &f.permissions_ca, &f.governance, &f.cert, &f.key, &f.permissions})
@@ -94,6 +97,21 @@ SecurityFiles security_files(const std::string& dir, const std::string& role) {
       throw std::runtime_error("security: cannot read " + *file +
                                " (make it with deploy/security/make-pki.sh; is the role '" + role +
                                "' right?)");
+  // An identity is taken only by the user it belongs to: a process that can read another user's
+  // key (root, or a key left readable) does not act as that role.
+  struct stat sb {};
+  if (::stat(f.key.c_str(), &sb) != 0 || sb.st_uid != ::geteuid())
+    throw std::runtime_error("security: " + f.key + " belongs to another user (uid " +
+                             std::to_string(sb.st_uid) + "): the role '" + role +
+                             "' is that user's; run as it");
+  if ((sb.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%03o", static_cast<unsigned>(sb.st_mode & 0777));
+    throw std::runtime_error("security: " + f.key + " is readable by others (mode " + mode +
+                             "): chmod 0400 it");
+  }
+  // The revocation list, where the site keeps one (make-pki.sh makes DIR/crl.pem).
+  if (const std::string crl = dir + "/crl.pem"; ::access(crl.c_str(), R_OK) == 0) f.crl = crl;
   return f;
 }
 
@@ -185,6 +203,7 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
     const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
     const std::string access = "dds.sec.access.builtin.Access-Permissions.";
     set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    if (!f.crl.empty()) set(auth + "identity_crl", "file://" + f.crl);
     set(auth + "identity_ca", "file://" + f.ca);
     set(auth + "identity_certificate", "file://" + f.cert);
     set(auth + "private_key", "file://" + f.key);
@@ -216,7 +235,7 @@ Participant::Participant(const ParticipantOptions& o)
     throw std::runtime_error("cannot create a secure participant as '" + o.role + "' from " +
                              o.security_dir +
                              ": its certificate, key, permissions or governance were refused "
-                             "(signed by another CA? expired? for another domain?)");
+                             "(signed by another CA? expired? revoked? for another domain?)");
   if (p_ == nullptr)
     throw std::runtime_error(std::string("cannot create a participant with profile ") + profile);
   publisher_ = p_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);

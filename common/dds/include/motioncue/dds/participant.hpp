@@ -125,11 +125,13 @@ struct ParticipantOptions {
 };
 
 // The files of a role's identity in a security directory, checked: throws std::runtime_error
-// naming the first one missing or unreadable. The CA that signed the governance and the
+// naming the first one missing or unreadable, or a key that is not the calling user's own or is
+// readable by others. The CA that signed the governance and the
 // permissions is DIR/permissions_ca.pem where a site keeps one apart, else DIR/ca.pem (the
 // identity CA, as make-pki.sh makes it).
 struct SecurityFiles {
   std::string ca, permissions_ca, governance, cert, key, permissions;
+  std::string crl;  // DIR/crl.pem, the identity revocation list, if there is one
 };
 SecurityFiles security_files(const std::string& dir, const std::string& role);
 
