@@ -63,6 +63,11 @@
     </participant>
 
     <!-- Simulator computers on one network: multicast discovery on every interface. -->
+    <!-- Several computers. UDP only, between the services of one computer too: each service runs
+         as its own user (its security key its own), and Fast DDS 2.9.1 makes its shared-memory
+         segments 0644 whatever the umask, so a service cannot write another user's port, and
+         the two exchange nothing, silently (seen here: a console as another user saw no
+         platform). UDP also never waits on a dead reader's lock (see the streams below). -->
     <participant profile_name="lan">
       <rtps>
         <builtin>
@@ -72,7 +77,6 @@
           </discovery_config>
         </builtin>
         <userTransports>
-          <transport_id>shm</transport_id>
           <transport_id>udp_lan</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

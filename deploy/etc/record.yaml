@@ -1,4 +1,4 @@
-# motioncue@record: records every topic under /var/lib/motioncue (its working directory).
+# motioncue@record: records every topic under /var/lib/motioncue/record (its working directory).
 # Every computer of one simulator uses the same domain and transport.
 domain: 7
 transport: lan

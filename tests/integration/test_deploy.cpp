@@ -71,8 +71,8 @@ TEST(Deploy, TheUnitsForAPrefixAreValidAndSandboxed) {
   const std::string text = run_command("cat " + units + "/motioncue@platform.service").output;
   EXPECT_NE(text.find("ExecStart=" + prefix + "/bin/motioncue-%i"), std::string::npos) << text;
   EXPECT_EQ(text.find("@PREFIX@"), std::string::npos) << text;
-  EXPECT_NE(text.find("User=motioncue"), std::string::npos);
-  EXPECT_NE(text.find("StateDirectory=motioncue"), std::string::npos);
+  EXPECT_NE(text.find("User=motioncue-%i"), std::string::npos) << "each service its own user";
+  EXPECT_NE(text.find("StateDirectory=motioncue/%i"), std::string::npos);
 
   for (const std::string unit :
        {"motioncue@platform.service", "motioncue-discovery-server.service"}) {
@@ -109,6 +109,67 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   EXPECT_EQ(d.exit_code, 1);
   EXPECT_NE(d.output.find(bad + ":3: 'domain': duplicate key (first on line 1)"), std::string::npos)
       << d.output;
+}
+
+// One compromised service or account cannot act as another: a computer's bundle installed by
+// install-security.sh leaves no CA key anywhere, gives each role's key to its own user alone
+// (0400), the instructor's to the operator's account, and everything else to root, read-only. A
+// service runs with its own identity, not with another's (unreadable, and not its own), and the
+// CA's directory, or root as the operator, is refused.
+TEST(Deploy, AnInstalledBundleGivesEachKeyToItsOwnUserAlone) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root (users and ownership)";
+  Suite s(72, "install_security");
+  // The users deploy/install.sh makes, and an operator account.
+  ASSERT_EQ(
+      run_command("getent group motioncue >/dev/null || groupadd --system motioncue").exit_code, 0);
+  for (const char* u : {"motioncue-platform", "motioncue-washout", "motioncue-test-operator"})
+    ASSERT_EQ(run_command(std::string("getent passwd ") + u + " >/dev/null || useradd --system " +
+                          "--gid motioncue --no-create-home --shell /usr/sbin/nologin " + u)
+                  .exit_code,
+              0);
+  const std::string pki = s.dir() + "/offline", bundle = s.dir() + "/bundle",
+                    dest = s.dir() + "/etc-security";
+  ASSERT_EQ(run_command(kSource + "/deploy/security/make-pki.sh " + pki).exit_code, 0);
+  ASSERT_EQ(run_command(kSource + "/deploy/security/make-pki.sh bundle " + pki + " " + bundle +
+                        " platform washout instructor")
+                .exit_code,
+            0);
+  const std::string install = kSource + "/deploy/install-security.sh ";
+  const CommandResult root = run_command(install + bundle + " --dest " + dest + " --operator root");
+  EXPECT_EQ(root.exit_code, 1) << root.output;
+  const CommandResult ca = run_command(install + pki + " --dest " + dest + " --operator x");
+  EXPECT_EQ(ca.exit_code, 1) << ca.output;
+  EXPECT_NE(ca.output.find("holds the CA's key"), std::string::npos) << ca.output;
+  const CommandResult ok =
+      run_command(install + bundle + " --dest " + dest + " --operator motioncue-test-operator");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+
+  EXPECT_EQ(run_command("find " + dest + " -name 'ca.key*' -o -name index.txt").output, "");
+  const auto owner_mode = [&](const std::string& f) {
+    return run_command("stat -c '%U %a' " + dest + "/" + f).output;
+  };
+  EXPECT_EQ(owner_mode("platform/key.pem"), "motioncue-platform 400\n");
+  EXPECT_EQ(owner_mode("washout/key.pem"), "motioncue-washout 400\n");
+  EXPECT_EQ(owner_mode("instructor/key.pem"), "motioncue-test-operator 400\n");
+  EXPECT_EQ(owner_mode("platform/cert.pem"), "root 644\n");
+  EXPECT_EQ(owner_mode("ca.pem"), "root 644\n");
+  EXPECT_EQ(owner_mode("platform"), "root 755\n");
+  const auto as = [&](const std::string& user, const std::string& cmd) {
+    return run_command("runuser -u " + user + " -- " + cmd);
+  };
+  EXPECT_EQ(as("motioncue-platform", "cat " + dest + "/platform/key.pem").exit_code, 0);
+  EXPECT_NE(as("motioncue-washout", "cat " + dest + "/platform/key.pem").exit_code, 0);
+  EXPECT_NE(as("motioncue-platform", "cat " + dest + "/instructor/key.pem").exit_code, 0);
+  // Each service with its own identity; never with another's.
+  const std::string check =
+      bin("motioncue-platform") + " --domain 72 --security " + dest + " --check";
+  const CommandResult own = as("motioncue-platform", check);
+  EXPECT_EQ(own.exit_code, 0) << own.output;
+  const CommandResult other = as("motioncue-washout", check);
+  EXPECT_EQ(other.exit_code, 1) << other.output;
+  const CommandResult by_root = run_command(check);
+  EXPECT_EQ(by_root.exit_code, 1) << "root may read it, but it is not root's: " << by_root.output;
+  EXPECT_NE(by_root.output.find("belongs to another user"), std::string::npos) << by_root.output;
 }
 
 }  // namespace
