@@ -1,10 +1,10 @@
 # Multi-process tests on loopback: each test its own DDS domain, readiness waits, timeouts, and
 # every child stopped even when a test fails.
 
-# integration_test(NAME [TIMEOUT S] [LOCK NAME] [LIBS ...]): NAME.cpp against the service library,
-# built after every executable it may start.
+# integration_test(NAME [TIMEOUT S] [LOCK NAME] [SERIAL] [LIBS ...]): NAME.cpp against the service
+# library, built after every executable it may start; SERIAL: no other test runs beside it.
 function(integration_test name)
-  cmake_parse_arguments(T "" "TIMEOUT;LOCK" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "TIMEOUT;LOCK" "LIBS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -20,6 +20,9 @@ function(integration_test name)
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
   endif()
+  if(T_SERIAL)
+    list(APPEND props RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
@@ -31,7 +34,10 @@ integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # (the suite in network namespaces) take the same lock: with the hogs test beside one, a
 # SCHED_FIFO 70 thread on each CPU was held up 99 to 100 ms three times in 20 s, and CI saw
 # both tests' bases fault at the same moment.
-integration_test(test_realtime LOCK realtime_load)
+# The load tests run alone (RUN_SERIAL): they load both cores on purpose, and a real-time suite of
+# another test beside them (the console's) faulted with "servo loop stalled" twice at once in a
+# ctest -j2 --repeat run here, while the hogs ran.
+integration_test(test_realtime LOCK realtime_load SERIAL)
 integration_test(test_computers LOCK realtime_load)
 # The secured suite runs every real-time service too, at twice the CPU of an unsecured one: beside a
 # computers' test (three suites in namespaces) its servo loop was held up past the watchdog once
