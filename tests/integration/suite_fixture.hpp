@@ -110,6 +110,17 @@ std::chrono::milliseconds run_unless_machine_stalled(Attempt&& attempt, int trie
   }
 }
 
+// Polls `done` every 5 ms until it holds (true) or `timeout` passes (false): a readiness wait.
+inline bool eventually(const std::function<bool()>& done,
+                       std::chrono::milliseconds timeout = std::chrono::seconds(15)) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  do {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  } while (std::chrono::steady_clock::now() < end);
+  return false;
+}
+
 // The options of a test's own participant (loopback UDP, the shipped QoS profiles).
 inline bus::ParticipantOptions test_participant(int domain, const std::string& name) {
   bus::ParticipantOptions o;

@@ -261,14 +261,6 @@ TEST(Spoofing, HugeAndControlTextFromTheWireIsBoundedAndEscaped) {
       foreign, bus::topic::kFlightCommand, "command");
   bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase_in(
       foreign, bus::topic::kFlightPhase, "state");
-  const auto eventually = [](const std::function<bool()>& done) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-    do {
-      if (done()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (std::chrono::steady_clock::now() < end);
-    return false;
-  };
   ASSERT_TRUE(eventually([&] { return motion.matched() >= 1 && flights.matched() >= 1; }));
   const std::string nasty =
       "x\x1b[2J\a\nmotioncue-platform: FORGED -> ENGAGED\n" + std::string(100'000, 'y');
@@ -319,14 +311,6 @@ TEST(Spoofing, ForeignParameterTargetsAreRefusedAndTheSupervisorKeepsControl) {
       foreign, bus::topic::kParamStatus, "state");
   bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
       foreign, bus::topic::kParamTargets, "state");
-  const auto eventually = [](const std::function<bool()>& done) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-    do {
-      if (done()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (std::chrono::steady_clock::now() < end);
-    return false;
-  };
   msg::ParamTargets valid;
   ASSERT_TRUE(eventually([&] { return targets_in.take(valid); }));
   ASSERT_TRUE(eventually([&] { return targets_out.matched() >= 1; }));  // the washout

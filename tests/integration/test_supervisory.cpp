@@ -374,20 +374,13 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
       foreign, bus::topic::kParamRequest, "command");
   bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
       foreign, bus::topic::kParamTargets, "state");
-  const auto wait = [](const std::function<bool()>& done) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(15);
-    do {
-      if (done()) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (std::chrono::steady_clock::now() < end);
-    return false;
-  };
   msg::ParamTargets valid;
-  ASSERT_TRUE(wait([&] { return targets_in.take(valid); })) << "no targets from the supervisor";
-  ASSERT_TRUE(wait([&] { return requests.matched() >= 1 && targets_out.matched() >= 1; }));
+  ASSERT_TRUE(eventually([&] { return targets_in.take(valid); }))
+      << "no targets from the supervisor";
+  ASSERT_TRUE(eventually([&] { return requests.matched() >= 1 && targets_out.matched() >= 1; }));
   msg::SupervisorStatus sup;
   const auto answer = [&](unsigned long long id) {
-    return wait([&] { return sup_in.take(sup) && sup.last_request_id() == id; });
+    return eventually([&] { return sup_in.take(sup) && sup.last_request_id() == id; });
   };
   msg::ParamRequest r;
   r.id(1);
@@ -434,7 +427,7 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   targets_out.write(bad);
   msg::ParamStatus st;
   // While the supervisor's writer is there, targets from this one are not even read.
-  ASSERT_TRUE(wait([&] {
+  ASSERT_TRUE(eventually([&] {
     return status_in.take(st) && st.rejected_reason().find(
                                      "refused: the targets are the "
                                      "supervisor's writer's") != std::string::npos;
@@ -442,7 +435,7 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   // Once the supervisor is gone (its lease ends), this writer's are read, and refused for what
   // they hold, quoted in part.
   s.child("supervisor").kill9();
-  ASSERT_TRUE(wait([&] {
+  ASSERT_TRUE(eventually([&] {
     return status_in.take(st) && st.rejected_reason().find("set name") != std::string::npos;
   })) << "the washout did not refuse the targets";
   EXPECT_EQ(st.rejected_reason(),
