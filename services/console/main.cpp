@@ -396,6 +396,8 @@ class Station {
     // Done: the answer, and the state's writers known for kObserveNs with the followed one among
     // them. A second writer that writes beside it meanwhile may be the one followed (a spoofer
     // discovered before the service): then no answer confirms anything.
+    // Answered: refused, or accepted and shown carried out.
+    const auto settled = [&] { return answer && (!answer->accepted || answer->carried_out); };
     const auto done = [&](const View& v) {
       answer = ack(v, to, id);
       std::int64_t since = state.reader.last_match_change_ns();
@@ -403,14 +405,12 @@ class Station {
         std::lock_guard<std::mutex> lk(m_);
         since = std::max(since, f.followed_since());
       }
-      return answer && (!answer->accepted || answer->carried_out) &&
-             bus::monotonic_ns() - since >= kObserveNs;
+      return settled() && bus::monotonic_ns() - since >= kObserveNs;
     };
     bool finished = false;
     do {
       // Written again only while its answer is not in (an answer waits out the window alone).
-      if (last_writes_ == 0 || (resend && !(answer && (!answer->accepted || answer->carried_out))))
-        w.write(m), ++last_writes_;
+      if (last_writes_ == 0 || (resend && !settled())) w.write(m), ++last_writes_;
       finished =
           wait(done, resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(500),
                std::chrono::milliseconds(1));

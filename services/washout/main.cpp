@@ -57,8 +57,12 @@ std::vector<std::size_t> still_limited(const washout::WashoutParams& target,
 // logged with its writer's authenticated identity.
 class TargetsIntake {
  public:
-  TargetsIntake(bus::Participant& part, double dt_nominal)
-      : part_(part), dt_(dt_nominal), reader_(part, bus::topic::kParamTargets, "state") {}
+  TargetsIntake(bus::Participant& part, double dt_nominal, const config::ParamSetFile& initial)
+      : part_(part),
+        dt_(dt_nominal),
+        reader_(part, bus::topic::kParamTargets, "state"),
+        target_(initial.params),
+        set_name_(initial.configuration) {}
   // Waits up to `timeout` for targets; true when the status is due (a set taken or refused).
   bool poll(std::chrono::milliseconds timeout) {
     reader_.wait(timeout);
@@ -83,9 +87,6 @@ class TargetsIntake {
     return true;
   }
   const washout::WashoutParams& target() const { return target_; }
-  void start_from(const config::ParamSetFile& initial) {
-    target_ = initial.params, set_name_ = initial.configuration;
-  }
   const std::string& set_name() const { return set_name_; }
   unsigned long long revision() const { return revision_; }
   const std::string& rejected() const { return rejected_; }
@@ -112,8 +113,13 @@ class TargetsIntake {
                                               : "the targets are the supervisor's writer's, " +
                                                     follow::writer_text(from_.followed()));
       if (v == follow::Verdict::kForeign) pending_ = Pending{t, writer, sender};
-      std::printf("%s: %s\n", kName, rejected_.c_str());
-      std::fflush(stdout);
+      // Logged for a new writer, then at 2, 4, 8, ... refusals of it: a flood never floods the log.
+      refused_ = writer == refused_writer_ ? refused_ + 1 : 1;
+      refused_writer_ = writer;
+      if ((refused_ & (refused_ - 1)) == 0) {
+        std::printf("%s: %s (%llu so far from this writer)\n", kName, rejected_.c_str(), refused_);
+        std::fflush(stdout);
+      }
       return true;
     }
     washout::WashoutParams p;
@@ -151,6 +157,8 @@ class TargetsIntake {
   washout::WashoutParams target_;
   std::string set_name_, rejected_;
   unsigned long long revision_ = 0;
+  follow::WriterId refused_writer_{};  // the writer last refused, and how often in a row
+  unsigned long long refused_ = 0;
 };
 
 // What the washout loads before its participant (and --check validates).
@@ -176,8 +184,7 @@ int run(cli::Args& args) {
 
   service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
-  TargetsIntake targets_in(part, dt_nominal);
-  targets_in.start_from(initial);
+  TargetsIntake targets_in(part, dt_nominal, initial);
   bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
       part, bus::topic::kPlatformPose, part.stream_profile());
   bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
