@@ -26,6 +26,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # credential diagnostics (DDS Security)
+find_package(tinyxml2 REQUIRED)
 
 set(MOTIONCUE_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
 

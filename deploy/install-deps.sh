@@ -11,6 +11,7 @@ packages=(
   clang-format tmux procps                                 # formatting, console tests, ps
   libxml2-utils                                            # xmllint: the QoS XML is checked
   openssl                                                  # deploy/security/make-pki.sh
+  libssl-dev libtinyxml2-dev                               # credential diagnostics
   systemd iproute2 util-linux                              # unit checks, namespaces as computers
   python3 python3-matplotlib python3-numpy                 # evaluation plots (motioncue-omct)
 )

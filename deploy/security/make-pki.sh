@@ -2,8 +2,8 @@
 # The PKI of a motioncue deployment (DDS Security), kept in one offline directory that no service
 # reads; each computer gets a bundle of what it needs.
 #
-#   make-pki.sh [init] DIR [--streams sign|encrypt] [--domains MIN-MAX] [--days N]
-#                          [--role-days N] [--force]
+#   make-pki.sh [init] DIR [--streams sign|encrypt] [--origin-auth none|commands|all]
+#                          [--domains MIN-MAX] [--days N] [--role-days N] [--force]
 #       The CA (ECDSA P-256, v3, with a database: DIR/ca/), the signed governance and, for each
 #       role, a v3 identity certificate (O=motioncue, CN=ROLE; CA:FALSE), its key and its signed
 #       permissions; DIR/crl.pem, the revocation list. The flags are recorded in DIR/pki.conf. A
@@ -28,8 +28,11 @@
 # and flight commands, parameter targets and status, the supervisor's status, which names the
 # pilot) the payload is encrypted; on the loop-rate streams, which carry no personal data and
 # sit on the latency path, it is only signed (with the message), unless --streams encrypt.
+# Origin authentication (--origin-auth, by default on the command and status topics; "all" adds
+# the streams): a matched reader, the recorder say, holds no key with which to forge another
+# writer's submessages to the other readers.
 #
-# Usage: deploy/security/make-pki.sh [init] DIR [--streams sign|encrypt] [--domains MIN-MAX] [--days N] [--role-days N] [--bench] [--force] | bundle DIR OUT ROLE... | revoke DIR ROLE | rotate DIR ROLE | renew DIR [ROLE...]
+# Usage: deploy/security/make-pki.sh [init] DIR [--streams sign|encrypt] [--origin-auth none|commands|all] [--domains MIN-MAX] [--days N] [--role-days N] [--bench] [--force] | bundle DIR OUT ROLE... | revoke DIR ROLE | rotate DIR ROLE | renew DIR [ROLE...]
 set -euo pipefail
 
 usage() {
@@ -146,7 +149,7 @@ new_key() {  # DIR ROLE
 
 # --- governance and permissions ----------------------------------------------------------------
 
-topic_rule() {  # expression, data protection kind
+topic_rule() {  # expression, data protection kind, metadata (submessage) protection kind
   cat <<EOF
         <topic_rule>
           <topic_expression>$1</topic_expression>
@@ -154,7 +157,7 @@ topic_rule() {  # expression, data protection kind
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
+          <metadata_protection_kind>$3</metadata_protection_kind>
           <data_protection_kind>$2</data_protection_kind>
         </topic_rule>
 EOF
@@ -170,8 +173,14 @@ write_governance() {  # DIR
   # governance's rtps_protection_kind). A payload signed on its own (data_protection_kind SIGN)
   # is not decoded by Fast DDS 2.9.1's readers ("Error decoding encoded payload" for every
   # sample), so it is not used.
-  local stream_kind=NONE
+  local stream_kind=NONE stream_meta=SIGN command_meta=SIGN
   [ "$streams" = encrypt ] && stream_kind=ENCRYPT
+  # Origin authentication: each submessage carries, beside the MAC every matched reader can
+  # check (and so could forge), one MAC per receiving participant made with a key only that
+  # participant and the writer hold (DDS-Security 1.1, 9.5.3.3): a reader cannot forge the
+  # writer's messages to the others.
+  [ "$origin" != none ] && command_meta=SIGN_WITH_ORIGIN_AUTHENTICATION
+  [ "$origin" = all ] && stream_meta=SIGN_WITH_ORIGIN_AUTHENTICATION
   {
     cat <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
@@ -187,8 +196,8 @@ write_governance() {  # DIR
       <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
 EOF
-    for topic in "$aircraft" "$pose" "$actuator" "$state"; do topic_rule "$topic" "$stream_kind"; done
-    topic_rule "$t/*" ENCRYPT
+    for topic in "$aircraft" "$pose" "$actuator" "$state"; do topic_rule "$topic" "$stream_kind" "$stream_meta"; done
+    topic_rule "$t/*" ENCRYPT "$command_meta"
     cat <<EOF
       </topic_access_rules>
     </domain_rule>
@@ -241,15 +250,19 @@ EOF
 
 # --- the recorded flags ------------------------------------------------------------------------
 
-conf_line() { echo "streams=$streams domains=$domains days=$days role_days=$role_days bench=$bench"; }
+conf_line() { echo "streams=$streams origin=$origin domains=$domains days=$days role_days=$role_days bench=$bench"; }
+
+origin_rank() { case $1 in none) echo 0 ;; commands) echo 1 ;; *) echo 2 ;; esac; }
 
 load_conf() {  # DIR: the flags it was made with
   [ -f "$1/pki.conf" ] || die "$1 has no pki.conf: not a PKI made by make-pki.sh"
   local k v
+  origin=none  # made before --origin-auth existed
   for kv in $(cat "$1/pki.conf"); do
     k=${kv%%=*} v=${kv#*=}
     case $k in
       streams) streams=$v ;;
+      origin) origin=$v ;;
       domains) domains=$v ;;
       days) days=$v ;;
       role_days) role_days=$v ;;
@@ -288,11 +301,12 @@ cmd_init() {
   [ $# -ge 1 ] || usage
   local dir=$1 force=no
   shift
-  streams=sign domains=0-101 days=3650 role_days=365 bench=no
+  streams=sign origin=commands domains=0-101 days=3650 role_days=365 bench=no
   local given=()
   while [ $# -gt 0 ]; do
     case $1 in
       --streams) streams=${2:-}; given+=(streams); shift 2 ;;
+      --origin-auth) origin=${2:-}; given+=(origin); shift 2 ;;
       --domains) domains=${2:-}; given+=(domains); shift 2 ;;
       --days) days=${2:-}; given+=(days); shift 2 ;;
       --role-days) role_days=${2:-}; given+=(role_days); shift 2 ;;
@@ -304,6 +318,10 @@ cmd_init() {
   case $streams in
     sign | encrypt) ;;
     *) echo "make-pki.sh: --streams: '$streams' is not sign or encrypt" >&2; exit 2 ;;
+  esac
+  case $origin in
+    none | commands | all) ;;
+    *) echo "make-pki.sh: --origin-auth: '$origin' is not none, commands or all" >&2; exit 2 ;;
   esac
   [[ $days =~ ^[0-9]+$ && $days -ge 1 ]] || { echo "make-pki.sh: --days: '$days' is not a number of days" >&2; exit 2; }
   [[ $role_days =~ ^[0-9]+$ && $role_days -ge 1 && $role_days -le $days ]] ||
@@ -321,11 +339,15 @@ cmd_init() {
     had=$(cat "$dir/pki.conf")
     if [ "$had" != "$wanted" ] && [ "$force" != yes ]; then
       # Flags not given keep the recorded ones; any given that differ refuse.
-      local saved_given=("${given[@]}") s=$streams dm=$domains dy=$days rd=$role_days b=$bench
+      local saved_given=("${given[@]}") s=$streams o=$origin dm=$domains dy=$days rd=$role_days b=$bench
       load_conf "$dir"
       for g in "${saved_given[@]}"; do
         case $g in
           streams) [ "$s" = "$streams" ] || die "$dir was made with --streams $streams: refusing --streams $s without --force" ;;
+          origin) if [ "$(origin_rank "$o")" -lt "$(origin_rank "$origin")" ]; then
+                    die "$dir was made with --origin-auth $origin: refusing the weaker --origin-auth $o without --force"
+                  fi
+                  origin=$o ;;
           domains) [ "$dm" = "$domains" ] || die "$dir was made with --domains $domains: refusing --domains $dm without --force" ;;
           days) [ "$dy" = "$days" ] || die "$dir was made with --days $days: refusing --days $dy without --force" ;;
           role_days) [ "$rd" = "$role_days" ] || die "$dir was made with --role-days $role_days: refusing --role-days $rd without --force" ;;

@@ -66,6 +66,7 @@ double percentile(std::vector<double> v, double p) {
 
 void run_transport(const cli::Args& args, const std::string& transport, int domain, double seconds,
                    double rate) {
+  service::refuse_unsecured(args);  // before any service is started
   const std::string bin = service::own_dir();
   const std::vector<std::string> common{
       "--domain", std::to_string(domain), "--transport", transport,
@@ -98,6 +99,9 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   po.qos_file = args.get("--qos");
   po.reliable_streams = args.get("--streams") == "reliable";
   if (args.has("--peers")) po.peers = bus::parse_peers(args.get("--peers"));
+  if (args.has("--peers-file"))
+    for (const std::string& a : service::read_peers_file(args.get("--peers-file")))
+      po.peers.push_back(a);
   if (args.has("--discovery-server"))
     po.discovery_servers = bus::parse_servers(args.get("--discovery-server"));
   if (args.has("--security")) {  // the bench's own identity (make-pki.sh makes it)

@@ -186,5 +186,50 @@ TEST_F(Check, EveryExecutableRefusesADiscoveryServerWithSecurity) {
       << r.output;
 }
 
+// A deployment can require security: with --require-security (or its YAML key), or with
+// MOTIONCUE_REQUIRE_SECURITY=1 (the systemd unit's default), every executable without --security
+// refuses to start, at --check and at start alike; =0 lets it run unsecured.
+TEST_F(Check, EveryExecutableRefusesToRunUnsecuredWhereSecurityIsRequired) {
+  for (const char* exe : {"flight", "washout", "actuators", "platform", "supervisor", "record",
+                          "console", "suite", "bench"}) {
+    for (const char* how : {" --require-security --check", " --require-security"}) {
+      const CommandResult r = run_command("timeout 20 " + bin(std::string("motioncue-") + exe) +
+                                          " --domain 99" + std::string(how));
+      EXPECT_EQ(r.exit_code, 2) << exe << how << ": " << r.output;
+      EXPECT_NE(r.output.find("security is required here"), std::string::npos)
+          << exe << how << ": " << r.output;
+    }
+  }
+  const std::string platform = bin("motioncue-platform") + " --domain 99 --check";
+  const CommandResult env = run_command("MOTIONCUE_REQUIRE_SECURITY=1 " + platform);
+  EXPECT_EQ(env.exit_code, 2) << env.output;
+  EXPECT_NE(env.output.find("MOTIONCUE_REQUIRE_SECURITY=1, the unit's default"), std::string::npos)
+      << env.output;
+  EXPECT_EQ(run_command("MOTIONCUE_REQUIRE_SECURITY=0 " + platform).exit_code, 0);
+  const std::string cfg = file("required.yaml", "require-security: true\n");
+  EXPECT_EQ(run_command(bin("motioncue-platform") + " --config " + cfg + " --check").exit_code, 2);
+}
+
+// A site's one list of computers: --peers-file, an address a line with comments; a bad line is
+// named by file and line (bad configuration: exit 1), and the list is for --transport lan.
+TEST_F(Check, APeersFileIsReadAndABadLineIsNamed) {
+  const std::string good =
+      file("peers", "# the simulator's computers\n192.168.10.1\n\n  192.168.10.2  # motion\n");
+  const std::string exe = bin("motioncue-platform") + " --transport lan --peers-file ";
+  const CommandResult ok = run_command(exe + good + " --check");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  const std::string bad = file("bad-peers", "192.168.10.1\nmotion-computer\n");
+  const CommandResult r = run_command(exe + bad + " --check");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("bad-peers:2: 'motion-computer' is not an IPv4 address"),
+            std::string::npos)
+      << r.output;
+  const CommandResult empty = run_command(exe + file("no-peers", "# none yet\n") + " --check");
+  EXPECT_EQ(empty.exit_code, 1) << empty.output;
+  EXPECT_EQ(run_command(bin("motioncue-platform") + " --peers-file " + good + " --check").exit_code,
+            2)
+      << "a peers file is for --transport lan";
+}
+
 }  // namespace
 }  // namespace motioncue::test

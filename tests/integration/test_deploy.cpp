@@ -70,6 +70,9 @@ TEST(Deploy, TheUnitsForAPrefixAreValidAndSandboxed) {
       0);
   const std::string text = run_command("cat " + units + "/motioncue@platform.service").output;
   EXPECT_NE(text.find("ExecStart=" + prefix + "/bin/motioncue-%i"), std::string::npos) << text;
+  EXPECT_NE(text.find("Environment=MOTIONCUE_REQUIRE_SECURITY=1"), std::string::npos)
+      << "a unit's service must refuse to run without security by default:\n"
+      << text;
   EXPECT_EQ(text.find("@PREFIX@"), std::string::npos) << text;
   EXPECT_NE(text.find("User=motioncue-%i"), std::string::npos) << "each service its own user";
   EXPECT_NE(text.find("StateDirectory=motioncue/%i"), std::string::npos);
@@ -87,14 +90,25 @@ TEST(Deploy, TheUnitsForAPrefixAreValidAndSandboxed) {
 }
 
 TEST(Deploy, EveryExampleServiceFileIsValid) {
+  // Secured as shipped: each with this test's PKI in place of /etc/motioncue/security (the
+  // command line wins), under the unit's default that refuses to run without security.
+  Suite s(0, "bad_example");
+  const std::string pki = s.dir() + "/pki";
+  ASSERT_EQ(run_command(kSource + "/deploy/security/make-pki.sh " + pki).exit_code, 0);
   for (const std::string svc :
        {"flight", "washout", "actuators", "platform", "supervisor", "record"}) {
-    const CommandResult r = run_command(bin("motioncue-" + svc) + " --config " + kSource +
-                                        "/deploy/etc/" + svc + ".yaml --check");
+    const std::string line = "MOTIONCUE_REQUIRE_SECURITY=1 " + bin("motioncue-" + svc) +
+                             " --config " + kSource + "/deploy/etc/" + svc + ".yaml";
+    const CommandResult r = run_command(line + " --security " + pki + " --check");
     EXPECT_EQ(r.exit_code, 0) << svc << ": " << r.output;
+    // And each file asks for security (not in a comment).
+    EXPECT_EQ(run_command("grep -qx 'security: /etc/motioncue/security' " + kSource +
+                          "/deploy/etc/" + svc + ".yaml")
+                  .exit_code,
+              0)
+        << svc;
   }
   // And --check finds what is wrong in a file, by file, line and key.
-  Suite s(0, "bad_example");
   const std::string bad = s.dir() + "/platform.yaml";
   ASSERT_EQ(run_command("printf 'domain: 7\\ntransport: lna\\n' > " + bad).exit_code, 0);
   const CommandResult r = run_command(bin("motioncue-platform") + " --config " + bad + " --check");

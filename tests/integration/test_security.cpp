@@ -197,7 +197,9 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
 
   const CommandResult own = run_command(console(s, pki, "--role recorder estop"));
   EXPECT_EQ(own.exit_code, 1) << own.output;
-  EXPECT_NE(own.output.find("not permitted to this role"), std::string::npos) << own.output;
+  EXPECT_NE(own.output.find("the permissions of role 'recorder' do not let it publish motioncue/"),
+            std::string::npos)
+      << own.output;
 
   // Forged: the recorder's real identity, and permissions to write motion commands signed by a
   // CA of the intruder's own (which its local Fast DDS is told to trust).
@@ -216,6 +218,9 @@ TEST(Security, TheRecordersIdentityCannotCommandTheBase) {
   const CommandResult forged_stop = run_command(console(s, forged, "--role recorder estop"));
   EXPECT_EQ(forged_stop.exit_code, 3) << forged_stop.output;
   EXPECT_NE(forged_stop.output.find("no platform"), std::string::npos) << forged_stop.output;
+  EXPECT_TRUE(platform.wait_for("refused participant", std::chrono::seconds(5)))
+      << "the platform did not log the forged participant it refused:\n"
+      << platform.output();
 
   EXPECT_EQ(platform.output().find("motion command"), std::string::npos) << platform.output();
   EXPECT_EQ(platform.output().find("ENGAGED ->"), std::string::npos)
@@ -282,11 +287,16 @@ TEST(Security, ARevokedInstructorCannotEngageAndARenewedCertificateCan) {
   // With the new list the console refuses its own identity; with the old one, the platform does.
   const CommandResult self = run_command(console(s, pki, "status"));
   EXPECT_EQ(self.exit_code, 1) << self.output;
-  EXPECT_NE(self.output.find("revoked?"), std::string::npos) << self.output;
+  EXPECT_NE(self.output.find("instructor/cert.pem (/O=motioncue/CN=instructor) is revoked by"),
+            std::string::npos)
+      << self.output;
   Child& platform = s.start_ready("platform", {});
   const CommandResult refused = run_command(console(s, stale, "engage"));
   EXPECT_EQ(refused.exit_code, 3) << refused.output;
   EXPECT_NE(refused.output.find("no platform to be seen"), std::string::npos) << refused.output;
+  EXPECT_TRUE(platform.wait_for("refused participant", std::chrono::seconds(5)))
+      << "the platform did not log the revoked participant it refused:\n"
+      << platform.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   EXPECT_EQ(platform.output().find("motion command"), std::string::npos)
       << "a revoked instructor's command reached the platform: " << platform.output();

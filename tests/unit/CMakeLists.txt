@@ -19,3 +19,4 @@ motioncue_test(test_service SOURCES service/test_step_guard.cpp service/test_con
                service/test_match_watch.cpp service/test_cpu_list.cpp service/test_shm_reclaim.cpp
                LIBS motioncue_service)
 motioncue_test(test_follow SOURCES follow/test_single_writer.cpp LIBS motioncue_follow)
+motioncue_test(test_credentials SOURCES dds/test_credentials.cpp LIBS motioncue_dds)

@@ -1,5 +1,7 @@
 #include "motioncue/dds/participant.hpp"
 
+#include "fastdds_log.hpp"
+#include "motioncue/dds/credentials.hpp"
 #include "motioncue/files/quote.hpp"
 
 #include <arpa/inet.h>
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <set>
 #include <sstream>
 
 namespace motioncue::bus {
@@ -117,8 +120,11 @@ SecurityFiles security_files(const std::string& dir, const std::string& role) {
 
 // Who each discovered participant is: the subject of the identity its discovery data carries
 // (with security, a participant is discovered only once it has authenticated, and only a
-// permitted one's writers match).
+// permitted one's writers match). And who was refused: logged on stderr, each new participant
+// (up to kNamed of them) and then at the 2nd, 4th, 8th, ... refusal, so that one retrying its
+// handshake, or a flood of them, never floods the log.
 struct Participant::Identities : eprosima::fastdds::dds::DomainParticipantListener {
+  explicit Identities(std::string n) : name(std::move(n)) {}
   void on_participant_discovery(
       eprosima::fastdds::dds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
@@ -133,6 +139,24 @@ struct Participant::Identities : eprosima::fastdds::dds::DomainParticipantListen
         info.info.identity_token_, "dds.cert.sn");
     by_prefix[prefix] = sn != nullptr ? common_name(*sn) : std::string("unknown");
   }
+  void onParticipantAuthentication(
+      eprosima::fastdds::dds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    if (info.status != Status::UNAUTHORIZED_PARTICIPANT) return;
+    std::lock_guard<std::mutex> lk(m);
+    ++refused;
+    const auto& prefix = info.guid.guidPrefix;
+    const bool fresh = refused_prefixes.size() < kNamed && refused_prefixes.insert(prefix).second;
+    if (!fresh && (refused & (refused - 1)) != 0) return;
+    std::ostringstream id;
+    id << prefix;
+    std::fprintf(stderr,
+                 "%s: refused participant %s: it failed authentication or join access control "
+                 "(not our CA, expired, revoked, or not permitted on this domain); %llu refused "
+                 "so far\n",
+                 name.c_str(), id.str().c_str(), static_cast<unsigned long long>(refused));
+  }
   // "CN=instructor,O=motioncue" or "/O=motioncue/CN=instructor": "instructor".
   static std::string common_name(const std::string& subject) {
     const auto at = subject.find("CN=");
@@ -140,8 +164,12 @@ struct Participant::Identities : eprosima::fastdds::dds::DomainParticipantListen
     const auto end = subject.find_first_of(",/", at);
     return subject.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
   }
+  static constexpr std::size_t kNamed = 32;
+  const std::string name;
   mutable std::mutex m;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> by_prefix;
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> refused_prefixes;
+  unsigned long long refused = 0;
 };
 
 std::string Participant::sender_of(const eprosima::fastdds::dds::SampleInfo& info) const {
@@ -161,7 +189,8 @@ const char* profile_of(Transport t) {
 
 // The participant's QoS as `o` asks for it: the profile from the XML file, discovery, and the
 // security plugins with the role's files (each checked). Throws std::runtime_error with a reason.
-eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& o) {
+eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOptions& o,
+                                                             std::string* permissions_xml) {
   if (o.domain < 0 || o.domain > 101)
     throw std::runtime_error("domain " + std::to_string(o.domain) + " is not in 0..101");
   auto* factory = DomainParticipantFactory::get_instance();
@@ -189,6 +218,10 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
     builtin.initialPeersList.push_back(udp_locator(peer, 0));
   if (!o.security_dir.empty()) {
     const SecurityFiles f = security_files(o.security_dir, o.role);
+    // Each credential as the plugins will check it, so that a refusal says which and why.
+    CredentialCheck c = check_credentials(f, o.domain, std::time(nullptr));
+    if (!c.ok()) throw std::runtime_error("security: as '" + o.role + "': " + c.reason);
+    if (permissions_xml != nullptr) *permissions_xml = std::move(c.permissions_xml);
     auto& props = qos.properties().properties();
     // A dds.sec.* property of the profile would take precedence over these (one naming no
     // authentication plugin turns security off): under --security the profile may have none.
@@ -219,12 +252,13 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
 }  // namespace
 
 void check_options(const ParticipantOptions& o) {
-  participant_qos(o);
+  participant_qos(o, nullptr);
 }
 
 Participant::Participant(const ParticipantOptions& o)
-    : ids_(std::make_unique<Identities>()), reliable_(o.reliable_streams) {
-  eprosima::fastdds::dds::DomainParticipantQos qos = participant_qos(o);
+    : ids_(std::make_unique<Identities>(o.name)), reliable_(o.reliable_streams), role_(o.role) {
+  route_fastdds_log(o.name);
+  eprosima::fastdds::dds::DomainParticipantQos qos = participant_qos(o, &permissions_xml_);
   const char* profile = profile_of(o.transport);
   auto* factory = DomainParticipantFactory::get_instance();
   secure_ = !o.security_dir.empty();
@@ -234,14 +268,29 @@ Participant::Participant(const ParticipantOptions& o)
   if (p_ == nullptr && secure_)
     throw std::runtime_error("cannot create a secure participant as '" + o.role + "' from " +
                              o.security_dir +
-                             ": its certificate, key, permissions or governance were refused "
-                             "(signed by another CA? expired? revoked? for another domain?)");
+                             ": Fast DDS refused its credentials, though each checks out here "
+                             "(its log above may say more)");
   if (p_ == nullptr)
     throw std::runtime_error(std::string("cannot create a participant with profile ") + profile);
+  // Security that is asked for is in force, or nothing runs (a participant of a --security
+  // service must never talk unauthenticated).
+  if (const std::string prop = secure_ ? security_not_in_force(qos, p_->get_qos()) : "";
+      !prop.empty()) {
+    factory->delete_participant(p_);
+    p_ = nullptr;
+    throw std::runtime_error("security is not in force in the participant (" + prop +
+                             " is not what --security set): refusing to run");
+  }
   publisher_ = p_->create_publisher(eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = p_->create_subscriber(eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr)
     throw std::runtime_error("cannot create publisher or subscriber");
+}
+
+std::string Participant::refusal(const std::string& topic, bool publish) const {
+  if (!secure_) return "";
+  const CredentialCheck c = check_topic(permissions_xml_, role_, topic, publish);
+  return c.ok() ? " (not permitted to this role?)" : ": " + c.reason;
 }
 
 Participant::~Participant() {

@@ -16,9 +16,11 @@
 #include <cstring>
 #include <iostream>
 #include <random>
+#include <sstream>
 
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/files/quote.hpp"
+#include "motioncue/files/read_file.hpp"
 #include "motioncue/service/shm_reclaim.hpp"
 
 namespace motioncue::service {
@@ -33,6 +35,47 @@ void refuse_secure_discovery_server(const cli::Args& args) {
     args.fail("--discovery-server",
               "cannot be used with --security (Fast DDS 2.9.1 has no secure discovery server): "
               "discover with --peers ADDR[,ADDR...] or by multicast");
+}
+
+std::vector<std::string> read_peers_file(const std::string& path) {
+  std::string text;
+  try {
+    text = files::read_regular_file(path, files::kMaxConfigBytes);
+  } catch (const std::runtime_error& e) {
+    throw cli::FileError(e.what());
+  }
+  std::vector<std::string> peers;
+  std::istringstream in(text);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos) continue;
+    const std::string addr = line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
+    try {
+      bus::parse_peers(addr);
+    } catch (const std::runtime_error& e) {
+      throw cli::FileError(path + ":" + std::to_string(line_no) + ": " + e.what() +
+                           " (one IPv4 address a line; # starts a comment)");
+    }
+    if (std::find(peers.begin(), peers.end(), addr) == peers.end()) peers.push_back(addr);
+  }
+  if (peers.empty()) throw cli::FileError(path + ":1: no address in the peers file");
+  return peers;
+}
+
+void refuse_unsecured(const cli::Args& args) {
+  if (args.has("--security")) return;
+  const char* env = std::getenv("MOTIONCUE_REQUIRE_SECURITY");
+  const bool by_env = env != nullptr && std::string(env) == "1";
+  if (!args.has("--require-security") && !by_env) return;
+  throw cli::UsageError("security is required here (" +
+                        std::string(args.has("--require-security")
+                                        ? "--require-security"
+                                        : "MOTIONCUE_REQUIRE_SECURITY=1, the unit's "
+                                          "default") +
+                        ") and no --security DIR is given: refusing to run unauthenticated");
 }
 
 bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name) {
@@ -60,8 +103,11 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   } catch (const std::runtime_error& e) {
     args.fail("--peers", e.what());
   }
+  if (args.has("--peers-file"))  // the site's one list, and any --peers beside it
+    for (const std::string& a : read_peers_file(args.get("--peers-file")))
+      if (std::find(o.peers.begin(), o.peers.end(), a) == o.peers.end()) o.peers.push_back(a);
   if ((!o.discovery_servers.empty() || !o.peers.empty()) && o.transport != bus::Transport::kLan)
-    throw cli::UsageError("--discovery-server and --peers are for --transport lan");
+    throw cli::UsageError("--discovery-server, --peers and --peers-file are for --transport lan");
   if (args.has("--security")) {
     o.security_dir = args.get("--security");
     o.role = args.has("--role") ? args.get("--role") : default_role(name);
@@ -69,6 +115,7 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   } else if (args.has("--role")) {
     throw cli::UsageError("--role is for --security");
   }
+  refuse_unsecured(args);
   return o;
 }
 
@@ -128,6 +175,9 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
                 "is fast-discovery-server -i k)")
         .option("--peers", "ADDR[,ADDR...]",
                 "announce to these computers by unicast as well (no multicast needed)")
+        .option("--peers-file", "FILE",
+                "announce to the computers listed in FILE (one IPv4 address a line, # comments): "
+                "the site's one list, shared by every service")
         .option("--security", "DIR",
                 "DDS Security: authenticate with this role's identity from DIR "
                 "(deploy/security/make-pki.sh) and talk only to authenticated, permitted peers")
@@ -136,6 +186,9 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
         .option("--cpus", "LIST",
                 "run on these CPUs only, e.g. 0 or 0-1 (one computer: the chain on one CPU wakes "
                 "without cross-CPU interrupts)");
+    args.flag("--require-security",
+              "refuse to run without --security (MOTIONCUE_REQUIRE_SECURITY=1 does the same: "
+              "the systemd unit's default)");
     args.flag("--check",
               "check the options, --config's file and every file the service loads, and exit: 0 "
               "valid, 1 bad configuration, 2 bad usage");

@@ -165,6 +165,9 @@ class Participant {
   // longer) discovered. Without security: "unauthenticated" (anyone on the network could have
   // written it; the sample's free-text source says only what the sender claims).
   std::string sender_of(const eprosima::fastdds::dds::SampleInfo& info) const;
+  // Why a writer (publish) or reader of `topic` could not be created, as a suffix for the
+  // error: under security, what the role's permissions say of it.
+  std::string refusal(const std::string& topic, bool publish) const;
 
  private:
   struct Identities;
@@ -172,6 +175,8 @@ class Participant {
   bool secure_ = false;
   eprosima::fastdds::dds::DomainParticipant* p_ = nullptr;
   bool reliable_ = false;
+  std::string role_;
+  std::string permissions_xml_;  // verified, under security
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
@@ -187,7 +192,7 @@ class Writer {
         eprosima::fastdds::dds::StatusMask::publication_matched());
     if (w_ == nullptr)
       throw std::runtime_error("cannot create writer on " + topic_name + " with profile " +
-                               profile + (p.secure() ? " (not permitted to this role?)" : ""));
+                               profile + p.refusal(topic_name, true));
   }
   ~Writer() { p_.publisher()->delete_datawriter(w_); }
   Writer(const Writer&) = delete;
@@ -351,7 +356,7 @@ class Reader {
                : StatusMask::subscription_matched());
     if (r_ == nullptr)
       throw std::runtime_error("cannot create reader on " + topic_name + " with profile " +
-                               profile + (p_.secure() ? " (not permitted to this role?)" : ""));
+                               profile + p_.refusal(topic_name, false));
     r_->get_statuscondition().set_enabled_statuses(StatusMask::data_available());
     waitset_.attach_condition(r_->get_statuscondition());
   }

@@ -18,7 +18,17 @@ namespace motioncue::service {
 // The installed or source configs/ directory (MOTIONCUE_CONFIG_DIR overrides), for defaults.
 std::string config_dir();
 
+// The participant's options from the common options. Refuses (cli::UsageError) to run without
+// --security where security is required (--require-security, or MOTIONCUE_REQUIRE_SECURITY=1).
 bus::ParticipantOptions participant_options(const cli::Args& args, const std::string& name);
+
+// Where security is required (--require-security, or MOTIONCUE_REQUIRE_SECURITY=1) and no
+// --security is given: a cli::UsageError saying so. participant_options() calls it.
+void refuse_unsecured(const cli::Args& args);
+
+// A --peers-file: one IPv4 address a line, blank lines and # comments ignored, each address
+// once. cli::FileError naming the file and line of the first bad one, or a file naming none.
+std::vector<std::string> read_peers_file(const std::string& path);
 
 // Fast DDS 2.9.1 has no secure discovery server (2.10 brought it): every client of one with
 // security on aborts on an assertion (SecurityManager::encode_rtps_message). So --security with
