@@ -806,12 +806,25 @@ int do_history(Station& st, std::ostream& out) {
     out << "no answer: no supervisor\n";
     return 3;
   }
+  st.wait([](const View& v) { return v.have_status; }, std::chrono::seconds(2));
   const View v = st.view();
   if (v.supervisor.history().empty()) out << "no change since the supervisor started\n";
   for (const auto& c : v.supervisor.history())
     out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  "
         << files::escaped(c.what(), 200) << "  by " << files::escaped(c.who(), 64) << " (says "
         << files::escaped(c.source(), 64) << ")\n";
+  // What the washout took, from whom: a writer other than the supervisor's shows here.
+  if (!v.have_status) {
+    out << "the washout's target sets: no washout status\n";
+    return 0;
+  }
+  out << "the washout's target sets (newest last):\n";
+  for (const auto& e : v.status.targets_log())
+    out << clock_text(e.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  "
+        << (e.taken() ? "took" : "REFUSED") << " revision " << e.revision() << " (set "
+        << files::escaped(e.set_name(), 64) << ") from " << files::escaped(e.from(), 64)
+        << " (writer " << files::escaped(e.writer(), 64) << ")"
+        << (e.taken() ? "" : ": " + files::escaped(e.why(), 200)) << "\n";
   return 0;
 }
 

@@ -15,7 +15,9 @@
 //     handed out, against the accepted targets) on a new target, when rate limiting starts or
 //     ends, and every 0.5 s, samples or not. No DDS write is made under a lock.
 #include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <deque>
 #include <limits>
 #include <optional>
 
@@ -90,6 +92,8 @@ class TargetsIntake {
   const std::string& set_name() const { return set_name_; }
   unsigned long long revision() const { return revision_; }
   const std::string& rejected() const { return rejected_; }
+  // Every set taken, and the refusals logged, newest last (at most 16).
+  const std::deque<msg::TargetsEvent>& log() const { return log_; }
 
  private:
   struct Pending {
@@ -119,6 +123,7 @@ class TargetsIntake {
       if ((refused_ & (refused_ - 1)) == 0) {
         std::printf("%s: %s (%llu so far from this writer)\n", kName, rejected_.c_str(), refused_);
         std::fflush(stdout);
+        note(t, writer, sender, false, rejected_);
       }
       return true;
     }
@@ -136,6 +141,7 @@ class TargetsIntake {
         std::printf("%s: targets revision %llu (set %s) taken from %s\n", kName,
                     static_cast<unsigned long long>(t.revision()), set_name_.c_str(), who.c_str());
         std::fflush(stdout);
+        note(t, writer, sender, true, "");
         return true;
       }
       why = issues.front().name + ": " + issues.front().message;
@@ -143,8 +149,25 @@ class TargetsIntake {
     rejected_ = "revision " + std::to_string(t.revision()) + " refused: " + why;
     std::printf("%s: %s (from %s)\n", kName, rejected_.c_str(), who.c_str());
     std::fflush(stdout);
+    note(t, writer, sender, false, why);
     return true;
   }
+  void note(const msg::ParamTargets& t, const follow::WriterId& writer, const std::string& sender,
+            bool taken, const std::string& why) {
+    msg::TargetsEvent e;
+    e.wall_time_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count());
+    e.revision(t.revision());
+    e.set_name(files::escaped(t.set_name(), 64));
+    e.from(files::escaped(sender, 64));
+    e.writer(follow::writer_text(writer));
+    e.taken(taken);
+    e.why(files::escaped(why, 200));
+    log_.push_back(std::move(e));
+    if (log_.size() > kLogLength) log_.pop_front();
+  }
+  static constexpr std::size_t kLogLength = 16;
 
   bus::Participant& part_;
   double dt_;
@@ -157,6 +180,7 @@ class TargetsIntake {
   washout::WashoutParams target_;
   std::string set_name_, rejected_;
   unsigned long long revision_ = 0;
+  std::deque<msg::TargetsEvent> log_;
   follow::WriterId refused_writer_{};  // the writer last refused, and how often in a row
   unsigned long long refused_ = 0;
 };
@@ -287,6 +311,7 @@ int run(cli::Args& args) {
         status.limited().push_back(washout::ParamSchema::instance().specs()[i].name);
       service::fill_params(status.effective(), effective);
       status.rejected_reason(targets_in.rejected());
+      status.targets_log().assign(targets_in.log().begin(), targets_in.log().end());
       status_out.write(status);
       next_status_ns = now + 500'000'000;
       was_limiting = limiting;

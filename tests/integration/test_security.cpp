@@ -329,6 +329,21 @@ TEST(Security, ThePkiRefusesADowngradeAndABundleHoldsNoCaKey) {
   EXPECT_NE(down.output.find("refusing --streams sign without --force"), std::string::npos)
       << down.output;
   EXPECT_EQ(encrypts(), 5u) << "refused, yet changed";
+  // Origin authentication: on the command and status topics by default; weaker refused, all more.
+  const auto origin = [&] {
+    return count(run_command("cat " + pki + "/governance.xml").output,
+                 "<metadata_protection_kind>SIGN_WITH_ORIGIN_AUTHENTICATION");
+  };
+  EXPECT_EQ(origin(), 1u);
+  const CommandResult weaker = run_command(kMakePki + " " + pki + " --origin-auth none");
+  EXPECT_EQ(weaker.exit_code, 1) << weaker.output;
+  EXPECT_NE(weaker.output.find("refusing the weaker --origin-auth none"), std::string::npos)
+      << weaker.output;
+  EXPECT_EQ(origin(), 1u) << "refused, yet changed";
+  EXPECT_EQ(run_command(kMakePki + " " + pki + " --origin-auth all").exit_code, 0);
+  EXPECT_EQ(origin(), 5u) << "every topic rule";
+  EXPECT_EQ(run_command(kMakePki + " " + pki).exit_code, 0);
+  EXPECT_EQ(origin(), 5u) << "a plain re-run keeps it";
 
   const std::string bundle = s.dir() + "/motion-computer";
   const CommandResult b =
@@ -356,6 +371,43 @@ TEST(Security, ThePkiRefusesADowngradeAndABundleHoldsNoCaKey) {
   EXPECT_EQ(other.exit_code, 1) << other.output;
   EXPECT_NE(other.output.find("belongs to another user (uid 54321)"), std::string::npos)
       << other.output;
+}
+
+// Who changed the washout, and from where: a second participant holding the supervisor's key
+// (a second supervisor, with another set) is refused while the first writes, and logged by the
+// washout with its authenticated identity and its writer; once the first is gone its set is
+// taken, logged so too. The console's history shows both, refusal and taking, with the identity.
+TEST(Security, TargetsFromASecondSupervisorAreLoggedWithItsIdentityAndShownInTheHistory) {
+  Suite s(73, "second_supervisor");
+  const std::string pki = make_pki(s);
+  s.security(pki);
+  Child& first = s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  Child& washout = s.start_ready("washout", {"--params", washout_config("AW4G")});
+  ASSERT_TRUE(washout.wait_for("(set AW4G) taken from 'supervisor'", std::chrono::seconds(10)))
+      << washout.output();
+  s.start_ready("supervisor", {"--params", washout_config("CW")});
+  ASSERT_TRUE(washout.wait_for("refused: the targets are the supervisor's writer's",
+                               std::chrono::seconds(10)))
+      << washout.output();
+  EXPECT_NE(washout.output().find("from 'supervisor' (writer "), std::string::npos)
+      << washout.output();
+  const CommandResult refused = run_command(console(s, pki, "history"));
+  EXPECT_EQ(refused.exit_code, 0) << refused.output;
+  EXPECT_NE(refused.output.find("took revision 1 (set AW4G) from supervisor (writer "),
+            std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("REFUSED revision 1 (set CW) from supervisor (writer "),
+            std::string::npos)
+      << refused.output;
+
+  first.stop();  // the first supervisor leaves: the second's set is taken, and said so
+  ASSERT_TRUE(washout.wait_for("(set CW) taken from 'supervisor'", std::chrono::seconds(10)))
+      << washout.output();
+  ASSERT_TRUE(eventually([&] {
+    return run_command(console(s, pki, "history"))
+               .output.find("took revision 1 (set CW) from supervisor (writer ") !=
+           std::string::npos;
+  })) << run_command(console(s, pki, "history")).output;
 }
 
 }  // namespace
