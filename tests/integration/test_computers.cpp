@@ -116,7 +116,7 @@ struct Recorded {
 // computer engages the base (retried while discovery is young) and, at the end, stops it;
 // without, the base engages itself (for a network on which nothing is to be seen).
 Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seconds,
-             const std::string& server_script = "", bool console = true) {
+             const std::string& server_script = "", bool console = true, bool park = false) {
   const std::string d = s.dir() + "/";
   const std::string scenario = s.periodic_scenario();
   Child& host = s.start_program(
@@ -150,6 +150,10 @@ Recorded fly(Suite& s, Computers& pcs, const std::string& discovery, double seco
     const CommandResult stop = run_command(pcs.command(2, console_cmd + "estop"));
     EXPECT_EQ(stop.exit_code, 0) << stop.output;
     EXPECT_NE(stop.output.find("MOTION STOPPED"), std::string::npos) << stop.output;
+    if (park) {  // and parked, confirmed by the platform's state across the network
+      const CommandResult parked = run_command(pcs.command(2, console_cmd + "park"));
+      EXPECT_EQ(parked.exit_code, 0) << parked.output;
+    }
     EXPECT_NE(rec.output().find("engaging"), std::string::npos)
         << "the console did not engage the base:\n"
         << rec.output();
@@ -180,7 +184,8 @@ bool flowing(const Recorded& r) {
 // what reached the instructor's recorder. `server_script` (of the run's directory) starts before
 // the host's services. A run that did not flow while the machine itself stalled is flown again.
 void expect_flowing(bool multicast, const std::string& name, const std::string& discovery,
-                    const std::function<std::string(const std::string&)>& server_script = {}) {
+                    const std::function<std::string(const std::string&)>& server_script = {},
+                    bool park = false) {
   Recorded r;
   std::string dir;
   run_unless_machine_stalled([&](int run) {
@@ -191,7 +196,8 @@ void expect_flowing(bool multicast, const std::string& name, const std::string& 
     }
     Suite s(43, name + std::to_string(run));
     dir = s.dir();
-    r = fly(s, pcs, discovery, 14, server_script ? server_script(s.dir()) : std::string());
+    r = fly(s, pcs, discovery, 14, server_script ? server_script(s.dir()) : std::string(), true,
+            park);
     return flowing(r);
   });
   EXPECT_GT(r.motion, kFlowingSamples)
@@ -226,6 +232,24 @@ TEST(Computers, WithoutMulticastThePeersOptionConnectsThem) {
   const std::string peers = std::string("--peers ") + Computers::kAddress[0] + "," +
                             Computers::kAddress[1] + "," + Computers::kAddress[2];
   expect_flowing(false, "computers_peers", peers);
+}
+
+// Secured as deployed, without multicast: every process with DDS Security (each its own role)
+// and the site's one --peers-file. Engaged from the instructor's computer, recorded there,
+// stopped and parked. (A discovery server cannot be combined with security in Fast DDS 2.9.1.)
+TEST(Computers, SecuredWithoutMulticastThePeersFileConnectsThem) {
+  REQUIRE_ROOT();
+  Suite keys(43, "computers_keys");
+  const std::string pki = keys.dir() + "/pki", peers = keys.dir() + "/peers";
+  const CommandResult made =
+      run_command(std::string(MOTIONCUE_SOURCE_DIR) + "/deploy/security/make-pki.sh " + pki);
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::ofstream(peers) << "# host, motion, instructor\n"
+                       << Computers::kAddress[0] << "\n"
+                       << Computers::kAddress[1] << "\n"
+                       << Computers::kAddress[2] << "\n";
+  expect_flowing(false, "computers_secure", "--security " + pki + " --peers-file " + peers, {},
+                 true);
 }
 
 TEST(Computers, WithoutMulticastADiscoveryServerConnectsThem) {
