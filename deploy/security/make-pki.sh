@@ -20,7 +20,8 @@
 #
 # Roles: flight, washout, actuators, platform, supervisor, instructor, recorder. The bench's
 # role (motioncue-bench: it plays the flight and reads the platform's state) is made only with
-# --bench, for a test domain: keep its key off a simulator's network.
+# --bench, and granted the test domains 90-101 only: make it in a PKI of its own (its own CA),
+# and keep its key off a simulator's network.
 #
 # Governance: no participant joins without authenticating (PKI-DH) and being allowed by its
 # permissions; every RTPS message is signed (AES-GMAC: nothing unsigned is accepted);
@@ -212,8 +213,17 @@ topics_xml() {
   for topic in $1; do echo "            <topic>$topic</topic>"; done
 }
 
+# The bench's grant: the test domains (90-101) only, within the PKI's, so that its key, a
+# measuring tool's, moves nothing on a simulator's domain.
+bench_domains() {
+  local lo=$((dmin > 90 ? dmin : 90)) hi=$((dmax < 101 ? dmax : 101))
+  [ "$lo" -le "$hi" ] || die "--bench: the domains $domains hold no test domain (90-101) for the bench"
+  echo "$lo $hi"
+}
+
 write_permissions() {  # DIR ROLE: valid as long as the role's certificate
-  local d=$1/$2 role=$2
+  local d=$1/$2 role=$2 gmin=$dmin gmax=$dmax
+  if [ "$role" = bench ]; then read -r gmin gmax < <(bench_domains); fi
   local not_before not_after
   not_before=$(date -u -d "-1 day" +%Y-%m-%dT%H:%M:%S)
   not_after=$(date -u -d "+$role_days days" +%Y-%m-%dT%H:%M:%S)
@@ -227,7 +237,7 @@ write_permissions() {  # DIR ROLE: valid as long as the role's certificate
       <subject_name>CN=$role,O=motioncue</subject_name>
       <validity><not_before>$not_before</not_before><not_after>$not_after</not_after></validity>
       <allow_rule>
-        <domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>
+        <domains><id_range><min>$gmin</min><max>$gmax</max></id_range></domains>
 EOF
     if [ -n "${pub[$role]}" ]; then
       printf '        <publish>\n          <topics>\n%s\n          </topics>\n        </publish>\n' \
@@ -327,6 +337,7 @@ cmd_init() {
   [[ $role_days =~ ^[0-9]+$ && $role_days -ge 1 && $role_days -le $days ]] ||
     { echo "make-pki.sh: --role-days: '$role_days' is not 1 to --days ($days)" >&2; exit 2; }
   parse_domains
+  if [ "$bench" = yes ]; then bench_domains >/dev/null; fi
   if [ -f "$dir/ca.pem" ] && [ ! -f "$dir/ca.key" ]; then
     die "$dir has ca.pem but no ca.key (a bundle, or the key moved offline): a new CA here would replace ca.pem and every certificate would fail; run make-pki.sh where ca.key is"
   fi

@@ -119,6 +119,18 @@ TEST_F(Credentials, ATopicOutsideTheGrantIsNamedWithTheRole) {
       bus::check_topic(ins.permissions_xml, "instructor", "motioncue/motion_command", true).ok());
 }
 
+// The bench's identity, a measuring tool's, is granted the test domains (90-101) only.
+TEST_F(Credentials, TheBenchIsGrantedTheTestDomainsOnly) {
+  const std::string d = pki("bench", "--bench");
+  EXPECT_TRUE(check(d, "bench", 95).ok()) << check(d, "bench", 95).reason;
+  const bus::CredentialCheck c = check(d, "bench", 7);
+  EXPECT_EQ(c.fault, CredentialFault::kOtherDomain) << c.reason;
+  EXPECT_TRUE(check(d, "platform", 7).ok()) << "the services keep every domain";
+  const CommandResult none = run_command(kMakePki + " " + dir_ + "/low --bench --domains 0-20");
+  EXPECT_NE(none.exit_code, 0) << none.output;
+  EXPECT_NE(none.output.find("no test domain"), std::string::npos) << none.output;
+}
+
 // After creation, security asked for must be what is in force: a property named first by
 // someone else (dds.sec.auth.plugin=none turned authentication off), one missing, or one beside
 // them, is named.
