@@ -10,6 +10,7 @@
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/stages/actuator_stage.hpp"
 
 using namespace motioncue;
 
@@ -26,7 +27,7 @@ platform::Geometry load(const cli::Args& args) {
 int run(cli::Args& args) {
   const double dt_nominal = service::nominal_step(args);
   const platform::Geometry geometry = load(args);
-  platform::ActuatorTransform transform(geometry);
+  stages::ActuatorStage stage(geometry, dt_nominal);  // belongs to the pose thread
 
   service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
@@ -36,14 +37,14 @@ int run(cli::Args& args) {
   // Each pose, on the thread that receives it. Declared after all it uses, so it stops first.
   msg::ActuatorCommand cmd;
   unsigned long long seq = 0, limited = 0;
-  service::StepGuard step_guard(dt_nominal);
   bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_in(
       part, bus::topic::kPlatformPose, part.stream_profile(), [&](const msg::PlatformPose& pose) {
-        const auto dt = step_guard.dt(pose.header().sample_time_s(), pose.header().epoch());
-        if (!dt) return;  // never step backwards
-        const platform::ActuatorOutput& o = transform.step(service::pose_of(pose), *dt);
-        if (o.command.limited() != 0) ++limited;
-        service::fill_command(cmd, o, transform.hard_clips());
+        const platform::ActuatorOutput* o =
+            stage.step(pose.header().sample_time_s(), pose.header().epoch(), service::pose_of(pose),
+                       pose.fault());
+        if (o == nullptr) return;  // never step backwards
+        if (o->command.limited() != 0) ++limited;
+        service::fill_command(cmd, *o, stage.hard_clips());
         service::derive_header(cmd.header(), pose.header(), ++seq);
         cmd_out.write(cmd);
       });
@@ -60,7 +61,7 @@ int run(cli::Args& args) {
   std::printf(
       "%s: %llu commands, limiting acted in %llu, hard clips %llu, %llu deadline misses while the "
       "stream ran\n",
-      kName, seq, limited, static_cast<unsigned long long>(transform.hard_clips()),
+      kName, seq, limited, static_cast<unsigned long long>(stage.hard_clips()),
       pose_in.deadline_misses());
   return 0;
 }

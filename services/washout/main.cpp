@@ -32,7 +32,7 @@
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
-#include "motioncue/washout/param_limiter.hpp"
+#include "motioncue/stages/washout_stage.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 using namespace motioncue;
@@ -203,8 +203,8 @@ int run(cli::Args& args) {
   const config::ParamSetFile& initial = cfg.initial;
   const platform::Geometry& geometry = cfg.geometry;
 
-  washout::WashoutFilter filter(initial.params, geometry.pilot_head);
-  washout::ParamRateLimiter limiter(initial.params);
+  // The stage (StepGuard, eq. (5) limiter, filter, fault hold) belongs to the sample thread.
+  stages::WashoutStage stage(initial.params, geometry.pilot_head, dt_nominal);
 
   service::RealtimeStart realtime(args, kName);  // before the participant
   bus::Participant part(service::participant_options(args, kName));
@@ -222,44 +222,24 @@ int run(cli::Args& args) {
   // 2. Each aircraft sample, on the thread that receives it. Declared after all it uses, so it
   // stops first.
   msg::PlatformPose pose;
-  unsigned long long seq = 0, samples = 0, resets = 0;
-  double fault_until = -1;
+  unsigned long long seq = 0, samples = 0;
   bool hand_out = false;  // the effective set moved since it was last handed out
   washout::WashoutParams handed;
-  // A reset is flagged on the poses for this long (s of sample time): longer than any gap a
-  // best-effort stream may leave, so the platform sees it and settles.
-  constexpr double kFaultHold = 0.1;
-  service::StepGuard step_guard(dt_nominal);
   bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
       part, bus::topic::kAircraftMotion, part.stream_profile(), [&](const msg::AircraftMotion& a) {
-        if (target_box.try_take_newest(handed)) {  // a validated set: ramp toward it
-          limiter.set_target(handed);
-          filter.set_params(limiter.effective());  // the cost order switches at once
-          hand_out = true;
-        }
-        const auto dt_or = step_guard.dt(a.header().sample_time_s(), a.header().epoch());
-        if (!dt_or) return;  // not after the previous sample: never step backwards
-        const double dt = *dt_or;
-        const double t = a.header().sample_time_s();
-        t_last.store(t, std::memory_order_relaxed);
-        if (limiter.limiting()) {  // eq. (5) at the loop rate, then into the filter
-          limiter.step(dt);
-          filter.set_params(limiter.effective());
-          hand_out = true;
-        }
-        // A non-finite aircraft sample is refused (the pose holds), and flagged: the flight
-        // model is broken, so the base is to settle.
-        if (!filter.step(service::washout_input(a), dt)) fault_until = t + kFaultHold;
-        if (filter.resets() != resets) {  // its state went non-finite: reset to neutral
-          resets = filter.resets();
-          fault_until = t + kFaultHold;
-          resets_total.store(resets, std::memory_order_relaxed);
-        }
-        service::fill_pose(pose, filter.output(), filter.rejected_steps(), resets, t < fault_until);
+        if (target_box.try_take_newest(handed)) stage.set_target(handed);  // ramp toward it
+        const auto step =
+            stage.step(a.header().sample_time_s(), a.header().epoch(), service::washout_input(a));
+        if (step == stages::WashoutStage::Step::kNotAfter) return;  // never step backwards
+        t_last.store(stage.time(), std::memory_order_relaxed);
+        resets_total.store(stage.resets(), std::memory_order_relaxed);
+        service::fill_pose(pose, stage.output(), stage.rejected_steps(), stage.resets(),
+                           stage.fault());
         service::derive_header(pose.header(), a.header(), ++seq);
         pose_out.write(pose);
         ++samples;
-        if (hand_out && effective_box.try_put(limiter.effective())) hand_out = false;
+        hand_out |= stage.take_moved();
+        if (hand_out && effective_box.try_put(stage.effective())) hand_out = false;
       });
   realtime.raise_new_threads();  // the participant's threads
   // This thread's parameter loop writes the status through the participant, whose send lock
@@ -321,8 +301,8 @@ int run(cli::Args& args) {
   std::printf(
       "%s: %llu samples, %llu rejected by the filter, %llu filter resets, %llu gaps clamped, "
       "%llu out of order, %llu too soon, %llu deadline misses while the stream ran\n",
-      kName, samples, static_cast<unsigned long long>(filter.rejected_steps()), resets,
-      step_guard.clamped(), step_guard.out_of_order(), step_guard.too_soon(),
+      kName, samples, static_cast<unsigned long long>(stage.rejected_steps()), stage.resets(),
+      stage.guard().clamped(), stage.guard().out_of_order(), stage.guard().too_soon(),
       motion_in.deadline_misses());
   return 0;
 }

@@ -1,11 +1,12 @@
 #include "motioncue/offline/runner.hpp"
 
 #include "motioncue/offline/csv.hpp"
-#include "motioncue/platform/actuator_transform.hpp"
-#include "motioncue/washout/washout_filter.hpp"
+#include "motioncue/stages/actuator_stage.hpp"
+#include "motioncue/stages/washout_stage.hpp"
 
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 namespace motioncue::offline {
 
@@ -23,15 +24,21 @@ std::vector<std::string> output_columns(bool with_actuators) {
 
 RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
                        const std::string& out_path, const platform::Geometry* geometry) {
-  washout::WashoutFilter filter(params, geometry ? geometry->pilot_head : Vec3::Zero());
-  std::optional<platform::ActuatorTransform> actuators;
-  if (geometry) actuators.emplace(*geometry);
+  // The deployed chain's stages, in its order, each stepped on its input's sample time.
+  stages::WashoutStage washout(params, geometry ? geometry->pilot_head : Vec3::Zero(), track.dt);
+  std::optional<stages::ActuatorStage> actuators;
+  if (geometry) actuators.emplace(*geometry, track.dt);
   CsvWriter csv(out_path);
   csv.header(output_columns(geometry != nullptr));
   RunSummary sum;
   for (const AircraftSample& s : track.samples) {
-    if (!filter.step({s.f, s.w}, track.dt)) ++sum.rejected;
-    const washout::WashoutOutput& o = filter.output();
+    const auto step = washout.step(s.t, 0, {s.f, s.w});
+    if (step == stages::WashoutStage::Step::kNotAfter) {  // as the service: no pose
+      ++sum.skipped;
+      continue;
+    }
+    if (step == stages::WashoutStage::Step::kRefused) ++sum.rejected;
+    const washout::WashoutOutput& o = washout.output();
     ++sum.steps;
     sum.max_abs_S = sum.max_abs_S.cwiseMax(o.S.cwiseAbs());
     sum.max_abs_beta = sum.max_abs_beta.cwiseMax(o.beta.cwiseAbs());
@@ -43,11 +50,12 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
     for (const auto& P : o.P)
       for (double p : P) csv.value(p);
     if (actuators) {
-      const platform::ActuatorOutput& a =
-          actuators->step({o.S, o.beta}, filter.rotation(), track.dt);
-      for (double l : a.command.length) csv.value(l);
-      csv.value(static_cast<unsigned>(a.command.limited()));
-      if (a.command.limited() != 0) ++sum.limited_steps;
+      const platform::ActuatorOutput* a = actuators->step(s.t, 0, {o.S, o.beta}, washout.fault());
+      if (a == nullptr)
+        throw std::logic_error("the actuator stage refused a pose the washout made");
+      for (double l : a->command.length) csv.value(l);
+      csv.value(static_cast<unsigned>(a->command.limited()));
+      if (a->command.limited() != 0) ++sum.limited_steps;
     }
     csv.end_row();
   }

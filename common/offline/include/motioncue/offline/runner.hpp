@@ -1,5 +1,6 @@
 // The whole motion chain in one process, no DDS: track in, one output row per step. The same
-// blocks as the services (washout, and the actuator transformation when a geometry is given).
+// stages as the services, in the same order (stages::WashoutStage, and stages::ActuatorStage
+// when a geometry is given), each stepped on its input's sample time as the services step it.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +17,7 @@ namespace motioncue::offline {
 struct RunSummary {
   std::uint64_t steps = 0;
   std::uint64_t rejected = 0;        // steps the washout refused (non-finite input)
+  std::uint64_t skipped = 0;         // samples not after the one before (no row, as no pose)
   Vec3 max_abs_S = Vec3::Zero();     // m
   Vec3 max_abs_beta = Vec3::Zero();  // rad
   std::uint64_t limited_steps = 0;   // steps where soft, rate or hard limiting acted

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "motioncue/service/service.hpp"
+#include "motioncue/stages/step_guard.hpp"
 
-namespace motioncue::service {
+namespace motioncue::stages {
 namespace {
 
 TEST(StepGuard, StepsFromSampleTimesNeverBackwardsAndAtMostFivePeriods) {
@@ -62,4 +62,4 @@ TEST(StepGuard, FollowsARestartedOrPoisonedStream) {
 }
 
 }  // namespace
-}  // namespace motioncue::service
+}  // namespace motioncue::stages
