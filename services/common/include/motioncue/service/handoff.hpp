@@ -49,7 +49,7 @@ class Handoff {
     return true;
   }
   // Values put beyond capacity, so never taken (the oldest of a full box goes): what a flood cost.
-  unsigned long long dropped() {
+  unsigned long long dropped() const {
     std::lock_guard<std::mutex> lk(m_);
     return dropped_;
   }
@@ -64,7 +64,7 @@ class Handoff {
       ++dropped_;
     }
   }
-  std::mutex m_;
+  mutable std::mutex m_;
   std::vector<T> buf_;
   std::size_t head_ = 0, size_ = 0;
   unsigned long long dropped_ = 0;
