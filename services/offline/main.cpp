@@ -37,6 +37,10 @@ int run(int argc, char** argv) {
       .option("--output", "OUT.csv", "where to write the result")
       .option("--geometry", "FILE.yaml",
               "motion-base geometry: adds actuator lengths l1..l6 and limited")
+      .flag("--base",
+            "the motion base too, as deployed: the platform's servo over the simulated base, "
+            "engaged before the track; adds its measured lengths m1..m6 and its mode")
+      .option("--base-rate", "HZ", "the base's servo rate (the platform's --rate)", "1000")
       .flag("--workspace", "print the single-axis reach of --geometry and exit")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
   if (!args.parse(argc, argv)) return 0;
@@ -96,8 +100,15 @@ int run(int argc, char** argv) {
   const std::string out = args.get("--output");
 
   const auto t0 = std::chrono::steady_clock::now();
-  const offline::RunSummary sum =
-      offline::run_offline(track, set.params, out, geometry ? &*geometry : nullptr);
+  offline::RunOptions options;
+  options.geometry = geometry ? &*geometry : nullptr;
+  options.base = args.has("--base");
+  options.base_rate = args.get_double("--base-rate");
+  if (options.base && !geometry) throw cli::UsageError("--base needs --geometry FILE.yaml");
+  const double ticks = options.base_rate * track.dt;
+  if (options.base && (ticks < 1 || std::abs(ticks - std::round(ticks)) > 1e-9))
+    args.fail("--base-rate", "must be a whole multiple of the track's rate");
+  const offline::RunSummary sum = offline::run_offline(track, set.params, out, options);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::printf("motioncue-offline: %s with %s at %.6g Hz\n", source.c_str(),
@@ -114,6 +125,15 @@ int run(int argc, char** argv) {
     std::printf("  actuators: limiting acted in %llu steps, hard clips %llu\n",
                 static_cast<unsigned long long>(sum.limited_steps),
                 static_cast<unsigned long long>(sum.hard_clips));
+  if (options.base)
+    std::printf(
+        "  base: engaged in %llu ticks, %llu ticks followed, brake overrides %llu, setpoint "
+        "clips %llu, faults %llu, final mode %s\n",
+        static_cast<unsigned long long>(sum.preroll_ticks),
+        static_cast<unsigned long long>(sum.base_ticks),
+        static_cast<unsigned long long>(sum.base_brake_overrides),
+        static_cast<unsigned long long>(sum.base_clamps),
+        static_cast<unsigned long long>(sum.base_faults), sum.base_final_mode.c_str());
   std::printf("  output %s\n", out.c_str());
   return 0;
 }

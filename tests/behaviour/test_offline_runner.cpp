@@ -141,6 +141,53 @@ TEST(OfflineRunnerGeometry, AddsActuatorLengthsAndLimitFlags) {
   std::remove(out.c_str());
 }
 
+// --base: the platform's servo over the simulated base, as deployed, engaged before the track.
+// A gentle input is followed within millimetres and the brake never acts; the 10 deg roll drives
+// actuators into the soft zone, where the base's brake envelope acts (counted), and the measured
+// lengths stay inside the stroke, the base ENGAGED throughout.
+TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedAndItsBrakeIsCounted) {
+  const std::string out = temp_path("base") + ".csv";
+  const auto gentle =
+      run_command(kOffline + " --scenario vert-double-pulse --params " + washout_config("CW") +
+                  " --geometry " + kGeometry + " --base --output " + out);
+  ASSERT_EQ(gentle.exit_code, 0) << gentle.output;
+  EXPECT_NE(gentle.output.find("brake overrides 0,"), std::string::npos) << gentle.output;
+  std::string expected;
+  for (const auto& c : offline::output_columns(true, true))
+    expected += (expected.empty() ? "" : ",") + c;
+  EXPECT_EQ(header_of(out), expected);
+  Table t = read_table(out);
+  for (int i = 1; i <= 6; ++i)
+    for (std::size_t k = 0; k < t.rows; ++k)
+      ASSERT_NEAR(t["m" + std::to_string(i)][k], t["l" + std::to_string(i)][k], 0.005) << k;
+
+  const auto roll =
+      run_command(kOffline + " --scenario uncoordinated-roll --params " + washout_config("AW4G") +
+                  " --geometry " + kGeometry + " --base --output " + out);
+  ASSERT_EQ(roll.exit_code, 0) << roll.output;
+  EXPECT_EQ(roll.output.find("brake overrides 0,"), std::string::npos) << roll.output;
+  EXPECT_NE(roll.output.find("faults 0, final mode ENGAGED"), std::string::npos) << roll.output;
+  t = read_table(out);
+  for (std::size_t k = 0; k < t.rows; ++k) {
+    ASSERT_EQ(t["mode"][k], 2) << "row " << k << " not ENGAGED";
+    for (int i = 1; i <= 6; ++i) {
+      ASSERT_GE(t["m" + std::to_string(i)][k], 0.722);
+      ASSERT_LE(t["m" + std::to_string(i)][k], 1.042);
+    }
+  }
+  std::remove(out.c_str());
+  EXPECT_EQ(run_command(kOffline + " --scenario yaw-ramp --params " + washout_config("CW") +
+                        " --base --output " + out)
+                .exit_code,
+            2)
+      << "--base needs a geometry";
+  const auto rate =
+      run_command(kOffline + " --scenario yaw-ramp --params " + washout_config("CW") +
+                  " --geometry " + kGeometry + " --base --base-rate 700 --output " + out);
+  EXPECT_EQ(rate.exit_code, 2) << rate.output;
+  EXPECT_NE(rate.output.find("--base-rate"), std::string::npos) << rate.output;
+}
+
 TEST(OfflineRunnerGeometry, WorkspacePrintsTheReachOfEachAxis) {
   const auto r = run_command(kOffline + " --geometry " + kGeometry + " --workspace");
   ASSERT_EQ(r.exit_code, 0) << r.output;
