@@ -119,11 +119,16 @@ namespace {
 
 const std::string kGeometry = std::string(MOTIONCUE_CONFIG_DIR) + "/platform/default.yaml";
 
+// The runner on a built-in scenario with a set and the default geometry, `extra` options added.
+CommandResult fly(const std::string& scenario, const std::string& set, const std::string& out,
+                  const std::string& extra = "") {
+  return run_command(kOffline + " --scenario " + scenario + " --params " + washout_config(set) +
+                     " --geometry " + kGeometry + " " + extra + " --output " + out);
+}
+
 TEST(OfflineRunnerGeometry, AddsActuatorLengthsAndLimitFlags) {
   const std::string out = temp_path("geometry") + ".csv";
-  const auto r =
-      run_command(kOffline + " --scenario uncoordinated-roll --params " + washout_config("AW4G") +
-                  " --geometry " + kGeometry + " --output " + out);
+  const auto r = fly("uncoordinated-roll", "AW4G", out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("hard clips 0"), std::string::npos) << r.output;
   const Table t = read_table(out);
@@ -147,9 +152,7 @@ TEST(OfflineRunnerGeometry, AddsActuatorLengthsAndLimitFlags) {
 // lengths stay inside the stroke, the base ENGAGED throughout.
 TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedAndItsBrakeIsCounted) {
   const std::string out = temp_path("base") + ".csv";
-  const auto gentle =
-      run_command(kOffline + " --scenario vert-double-pulse --params " + washout_config("CW") +
-                  " --geometry " + kGeometry + " --base --output " + out);
+  const auto gentle = fly("vert-double-pulse", "CW", out, "--base");
   ASSERT_EQ(gentle.exit_code, 0) << gentle.output;
   EXPECT_NE(gentle.output.find("brake overrides 0,"), std::string::npos) << gentle.output;
   std::string expected;
@@ -161,9 +164,7 @@ TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedAndItsBrakeIsCounted) {
     for (std::size_t k = 0; k < t.rows; ++k)
       ASSERT_NEAR(t["m" + std::to_string(i)][k], t["l" + std::to_string(i)][k], 0.005) << k;
 
-  const auto roll =
-      run_command(kOffline + " --scenario uncoordinated-roll --params " + washout_config("AW4G") +
-                  " --geometry " + kGeometry + " --base --output " + out);
+  const auto roll = fly("uncoordinated-roll", "AW4G", out, "--base");
   ASSERT_EQ(roll.exit_code, 0) << roll.output;
   EXPECT_EQ(roll.output.find("brake overrides 0,"), std::string::npos) << roll.output;
   EXPECT_NE(roll.output.find("faults 0, final mode ENGAGED"), std::string::npos) << roll.output;
