@@ -197,113 +197,161 @@ Config load(const cli::Args& args) {
           config::load_geometry(args.get("--geometry"))};
 }
 
-int run(cli::Args& args) {
-  const Config cfg = load(args);
-  const double dt_nominal = cfg.dt;
-  const config::ParamSetFile& initial = cfg.initial;
-  const platform::Geometry& geometry = cfg.geometry;
+// The washout service: its stage on the sample thread, the targets and the status on this one.
+class WashoutNode {
+ public:
+  WashoutNode(cli::Args& args, const Config& cfg);
+  ~WashoutNode() { motion_in_.stop(); }
+  WashoutNode(const WashoutNode&) = delete;
+  WashoutNode& operator=(const WashoutNode&) = delete;
+  void run();  // this thread's cycle, until a stop is requested
+  void report() const;
 
-  // The stage (StepGuard, eq. (5) limiter, filter, fault hold) belongs to the sample thread.
-  stages::WashoutStage stage(initial.params, geometry.pilot_head, dt_nominal);
+ private:
+  void on_sample(const msg::AircraftMotion& a);  // 2, on the sample thread
+  bool take_targets();                           // 1
+  void say_resets();
+  void publish_status(bool due);  // 3
 
-  service::RealtimeStart realtime(args, kName);  // before the participant
-  bus::Participant part(service::participant_options(args, kName));
-  TargetsIntake targets_in(part, dt_nominal, initial);
-  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out(
-      part, bus::topic::kPlatformPose, part.stream_profile());
-  bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out(
-      part, bus::topic::kParamStatus, "state");
-
+  stages::WashoutStage stage_;  // the sample thread's alone
+  service::RealtimeStart realtime_;
+  bus::Participant part_;
+  TargetsIntake targets_in_;
+  bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out_;
+  bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out_;
   // Between this thread and the sample thread: accepted sets in, the effective set out.
-  service::Handoff<washout::WashoutParams> target_box(1), effective_box(1);
-  std::atomic<double> t_last{0};  // s: the last sample's time, for the status header
-  std::atomic<unsigned long long> resets_total{0};  // filter resets, for the log
+  service::Handoff<washout::WashoutParams> target_box_{1}, effective_box_{1};
+  std::atomic<double> t_last_{0};  // s: the last sample's time, for the status header
+  std::atomic<unsigned long long> resets_total_{0};  // filter resets, for the log
+  // The sample thread's.
+  msg::PlatformPose pose_;
+  unsigned long long seq_ = 0, samples_ = 0;
+  bool hand_out_ = false;  // the effective set moved since it was last handed out
+  washout::WashoutParams handed_;
+  // This thread's.
+  msg::ParamStatus status_;
+  washout::WashoutParams effective_, moved_, accepted_;
+  std::vector<std::size_t> limited_;
+  bool was_limiting_ = true;
+  std::uint32_t was_unseen_ = 0;
+  unsigned long long resets_seen_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  // Declared after all it uses, so that it stops first.
+  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in_;
+  std::unique_ptr<service::MatchWatch> seen_;
+};
 
-  // 2. Each aircraft sample, on the thread that receives it. Declared after all it uses, so it
-  // stops first.
-  msg::PlatformPose pose;
-  unsigned long long seq = 0, samples = 0;
-  bool hand_out = false;  // the effective set moved since it was last handed out
-  washout::WashoutParams handed;
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_in(
-      part, bus::topic::kAircraftMotion, part.stream_profile(), [&](const msg::AircraftMotion& a) {
-        if (target_box.try_take_newest(handed)) stage.set_target(handed);  // ramp toward it
-        const auto step =
-            stage.step(a.header().sample_time_s(), a.header().epoch(), service::washout_input(a));
-        if (step == stages::WashoutStage::Step::kNotAfter) return;  // never step backwards
-        t_last.store(stage.time(), std::memory_order_relaxed);
-        resets_total.store(stage.resets(), std::memory_order_relaxed);
-        service::fill_pose(pose, stage.output(), stage.rejected_steps(), stage.resets(),
-                           stage.fault());
-        service::derive_header(pose.header(), a.header(), ++seq);
-        pose_out.write(pose);
-        ++samples;
-        hand_out |= stage.take_moved();
-        if (hand_out && effective_box.try_put(stage.effective())) hand_out = false;
-      });
-  realtime.raise_new_threads();  // the participant's threads
+WashoutNode::WashoutNode(cli::Args& args, const Config& cfg)
+    : stage_(cfg.initial.params, cfg.geometry.pilot_head, cfg.dt),
+      realtime_(args, kName),  // before the participant
+      part_(service::participant_options(args, kName)),
+      targets_in_(part_, cfg.dt, cfg.initial),
+      pose_out_(part_, bus::topic::kPlatformPose, part_.stream_profile()),
+      status_out_(part_, bus::topic::kParamStatus, "state"),
+      effective_(cfg.initial.params),
+      motion_in_(part_, bus::topic::kAircraftMotion, part_.stream_profile(),
+                 [this](const msg::AircraftMotion& a) { on_sample(a); }) {
+  realtime_.raise_new_threads();  // the participant's threads
   // This thread's parameter loop writes the status through the participant, whose send lock
   // the sample path's writes take too: at normal priority, preempted while holding it, it
   // would hold the poses up. It goes real-time once the start-up is over.
   service::raise_loop_priority(args, kName, service::kDdsPriority);
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
-  service::MatchWatch seen(
-      kName, {{"aircraft motion (motioncue-flight)", "flight", [&] { return motion_in.matched(); }},
-              {"platform-pose readers (motioncue-actuators)", "actuators",
-               [&] { return pose_out.matched(); }}});
+  seen_ = std::make_unique<service::MatchWatch>(
+      kName,
+      std::vector<service::MatchWatch::Need>{
+          {"aircraft motion (motioncue-flight)", "flight", [this] { return motion_in_.matched(); }},
+          {"platform-pose readers (motioncue-actuators)", "actuators",
+           [this] { return pose_out_.matched(); }}});
+}
 
-  msg::ParamStatus status;
-  washout::WashoutParams effective = initial.params, moved, accepted;
-  std::vector<std::size_t> limited;
-  bool was_limiting = true;
-  std::uint32_t was_unseen = 0;
-  unsigned long long resets_seen = 0;
-  std::int64_t next_status_ns = 0;
+// A set handed over? (try_take: never waits) Then the stage's step, and the pose; while the
+// effective set moves, a copy of it handed out (try_put: never waits; tried again next sample).
+void WashoutNode::on_sample(const msg::AircraftMotion& a) {
+  if (target_box_.try_take_newest(handed_)) stage_.set_target(handed_);  // ramp toward it
+  const auto step =
+      stage_.step(a.header().sample_time_s(), a.header().epoch(), service::washout_input(a));
+  if (step == stages::WashoutStage::Step::kNotAfter) return;  // never step backwards
+  t_last_.store(stage_.time(), std::memory_order_relaxed);
+  resets_total_.store(stage_.resets(), std::memory_order_relaxed);
+  service::fill_pose(pose_, stage_.output(), stage_.rejected_steps(), stage_.resets(),
+                     stage_.fault());
+  service::derive_header(pose_.header(), a.header(), ++seq_);
+  pose_out_.write(pose_);
+  ++samples_;
+  hand_out_ |= stage_.take_moved();
+  if (hand_out_ && effective_box_.try_put(stage_.effective())) hand_out_ = false;
+}
+
+void WashoutNode::run() {
   while (!bus::stop_requested()) {
-    // 1. Parameter targets (validated as a whole set, handed over whole or refused).
-    const bool status_due = targets_in.poll(std::chrono::milliseconds(20));
-    if (targets_in.take_accepted(&accepted)) target_box.put(accepted);
-    const bool moved_now = effective_box.try_take_newest(moved);
-    if (moved_now) effective = moved;
-    if (status_due || moved_now) limited = still_limited(targets_in.target(), effective);
-    if (resets_total.load(std::memory_order_relaxed) != resets_seen) {
-      resets_seen = resets_total.load(std::memory_order_relaxed);
-      std::fprintf(stderr, "%s: non-finite filter state: reset to neutral (%llu so far)\n", kName,
-                   resets_seen);
-    }
-
-    // 3. Parameter status.
-    const std::int64_t now = bus::monotonic_ns();
-    const bool limiting = !limited.empty();
-    const std::uint32_t unseen = seen.missing();
-    if (status_due || limiting != was_limiting || unseen != was_unseen || now >= next_status_ns) {
-      was_unseen = unseen;
-      status.unseen(seen.peers(unseen));
-      status.header().seq(status.header().seq() + 1);
-      status.header().sample_time_s(t_last.load(std::memory_order_relaxed));
-      status.header().stamp_ns(now);
-      status.target_revision(targets_in.revision());
-      status.set_name(targets_in.set_name());
-      status.rate_limiting(limiting);
-      status.limited().clear();
-      for (std::size_t i : limited)
-        status.limited().push_back(washout::ParamSchema::instance().specs()[i].name);
-      service::fill_params(status.effective(), effective);
-      status.rejected_reason(targets_in.rejected());
-      status.targets_log().assign(targets_in.log().begin(), targets_in.log().end());
-      status_out.write(status);
-      next_status_ns = now + 500'000'000;
-      was_limiting = limiting;
-    }
+    const bool due = take_targets();
+    say_resets();
+    publish_status(due);
   }
-  motion_in.stop();
+  motion_in_.stop();  // no sample after this: the report reads the sample thread's counts
+}
+
+// Parameter targets, validated as a whole set, handed over whole or refused; the effective set
+// the sample thread handed out. True when the status is due.
+bool WashoutNode::take_targets() {
+  const bool due = targets_in_.poll(std::chrono::milliseconds(20));
+  if (targets_in_.take_accepted(&accepted_)) target_box_.put(accepted_);
+  const bool moved_now = effective_box_.try_take_newest(moved_);
+  if (moved_now) effective_ = moved_;
+  if (due || moved_now) limited_ = still_limited(targets_in_.target(), effective_);
+  return due;
+}
+
+void WashoutNode::say_resets() {
+  const unsigned long long resets = resets_total_.load(std::memory_order_relaxed);
+  if (resets == resets_seen_) return;
+  resets_seen_ = resets;
+  std::fprintf(stderr, "%s: non-finite filter state: reset to neutral (%llu so far)\n", kName,
+               resets_seen_);
+}
+
+// On a new target, when rate limiting starts or ends, when what it cannot see changes, and
+// every 0.5 s, samples or not. No DDS write is made under a lock.
+void WashoutNode::publish_status(bool due) {
+  const std::int64_t now = bus::monotonic_ns();
+  const bool limiting = !limited_.empty();
+  const std::uint32_t unseen = seen_->missing();
+  if (!(due || limiting != was_limiting_ || unseen != was_unseen_ || now >= next_status_ns_))
+    return;
+  was_unseen_ = unseen;
+  status_.unseen(seen_->peers(unseen));
+  status_.header().seq(status_.header().seq() + 1);
+  status_.header().sample_time_s(t_last_.load(std::memory_order_relaxed));
+  status_.header().stamp_ns(now);
+  status_.target_revision(targets_in_.revision());
+  status_.set_name(targets_in_.set_name());
+  status_.rate_limiting(limiting);
+  status_.limited().clear();
+  for (std::size_t i : limited_)
+    status_.limited().push_back(washout::ParamSchema::instance().specs()[i].name);
+  service::fill_params(status_.effective(), effective_);
+  status_.rejected_reason(targets_in_.rejected());
+  status_.targets_log().assign(targets_in_.log().begin(), targets_in_.log().end());
+  status_out_.write(status_);
+  next_status_ns_ = now + 500'000'000;
+  was_limiting_ = limiting;
+}
+
+void WashoutNode::report() const {
   std::printf(
       "%s: %llu samples, %llu rejected by the filter, %llu filter resets, %llu gaps clamped, "
       "%llu out of order, %llu too soon, %llu deadline misses while the stream ran\n",
-      kName, samples, static_cast<unsigned long long>(stage.rejected_steps()), stage.resets(),
-      stage.guard().clamped(), stage.guard().out_of_order(), stage.guard().too_soon(),
-      motion_in.deadline_misses());
+      kName, samples_, static_cast<unsigned long long>(stage_.rejected_steps()), stage_.resets(),
+      stage_.guard().clamped(), stage_.guard().out_of_order(), stage_.guard().too_soon(),
+      motion_in_.deadline_misses());
+}
+
+int run(cli::Args& args) {
+  WashoutNode node(args, load(args));
+  node.run();
+  node.report();
   return 0;
 }
 
