@@ -15,7 +15,7 @@
 #include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/files/quote.hpp"
 #include "motioncue/offline/csv.hpp"
-#include "motioncue/offline/freeze.hpp"
+#include "motioncue/offline/flight_player.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 
@@ -63,183 +63,224 @@ Config load(const cli::Args& args) {
   return {rate, fade, config::load_flight_scenario(scenario_path(args.get("--scenario")), rate)};
 }
 
-int run(cli::Args& args) {
-  Config cfg = load(args);
-  const double rate = cfg.rate, fade = cfg.fade;
-  config::FlightScenario sc = std::move(cfg.scenario);
-  const auto& samples = sc.flight.track.samples;
-  if (args.has("--dump-track")) dump_track(args.get("--dump-track"), sc.flight.track);
-  const long wait_for = args.get_int("--wait-subscribers", 0, 64);
+// The flight service: the player's sample each period on absolute deadlines, the instructor's
+// commands before it, the phase after it.
+class FlightNode {
+ public:
+  FlightNode(cli::Args& args, Config cfg);
+  FlightNode(const FlightNode&) = delete;
+  FlightNode& operator=(const FlightNode&) = delete;
+  void wait_for_subscribers(long count);
+  void run();  // until the track ends (without --repeat) or a stop is requested
+  void report();
 
-  service::RealtimeStart realtime(args, kName);  // before the participant
-  bus::Participant part(service::participant_options(args, kName));
-  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out(
-      part, bus::topic::kAircraftMotion, part.stream_profile());
-  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out(
-      part, bus::topic::kFlightPhase, "state");
-  bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in(
-      part, bus::topic::kFlightCommand, "command", /*listen=*/true);
-  realtime.raise_new_threads();  // the participant's threads, not this one
+ private:
+  bool take_commands();  // the instructor's; true when one was answered
+  void carry_out(const msg::FlightCommand& c);
+  void answer(unsigned long long id, bool ok, const std::string& why);
+  bool take_loaded();  // a scenario loaded off this thread: to the player
+  bool start_next();   // the new scenario, once the cues rest
+  void publish_motion(const offline::FlightPlayer::Sample& s, std::int64_t now);
+  void publish_phase(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due);
+
+  const double rate_;
+  const std::int64_t period_ns_;
+  offline::FlightPlayer player_;
+  service::RealtimeStart realtime_;
+  bus::Participant part_;
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out_;
+  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out_;
+  bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in_;
+  std::unique_ptr<service::MatchWatch> seen_;
+  msg::AircraftMotion m_;
+  msg::FlightPhase phase_;
+  msg::FlightCommand fc_;
+  // A scenario change: loaded off the loop thread (making a track takes a while).
+  std::future<config::FlightScenario> loading_;
+  unsigned long long loading_id_ = 0;
+  std::int64_t deadline_ = 0;
+  unsigned long long late_ = 0;
+  std::int64_t longest_late_ns_ = 0, longest_write_ns_ = 0;  // the worst hold-ups
+  bool first_ = true;
+  std::uint32_t was_unseen_ = 0;
+  std::int64_t next_phase_ns_ = 0;  // the phase is written on change and twice a second: a
+                                    // heartbeat, so that a console sees when the flight stops
+};
+
+FlightNode::FlightNode(cli::Args& args, Config cfg)
+    : rate_(cfg.rate),
+      period_ns_(static_cast<std::int64_t>(1e9 / cfg.rate)),
+      player_(cfg.scenario.name, std::move(cfg.scenario.flight), cfg.rate, cfg.fade,
+              args.has("--repeat")),
+      realtime_(args, kName),  // before the participant
+      part_(service::participant_options(args, kName)),
+      motion_out_(part_, bus::topic::kAircraftMotion, part_.stream_profile()),
+      phase_out_(part_, bus::topic::kFlightPhase, "state"),
+      commands_in_(part_, bus::topic::kFlightCommand, "command", /*listen=*/true) {
+  realtime_.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
   // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
-  service::MatchWatch seen(kName, {{"aircraft-motion readers (motioncue-washout)", "washout",
-                                    [&] { return motion_out.matched(); }}});
-
+  seen_ = std::make_unique<service::MatchWatch>(
+      kName, std::vector<service::MatchWatch::Need>{{"aircraft-motion readers (motioncue-washout)",
+                                                     "washout",
+                                                     [this] { return motion_out_.matched(); }}});
   service::raise_loop_priority(args, kName, service::kFlightPriority);
+  m_.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
+  phase_.scenario(player_.name());
+}
+
+void FlightNode::wait_for_subscribers(long count) {
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
-  while (motion_out.matched() < wait_for && !bus::stop_requested()) {
+  while (motion_out_.matched() < count && !bus::stop_requested()) {
     if (bus::monotonic_ns() > give_up)
       throw std::runtime_error("subscribers did not appear within 30 s");
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   }
-  std::printf("%s: %s, %zu samples at %.6g Hz\n", kName, sc.name.c_str(), samples.size(), rate);
+  std::printf("%s: %s, %zu samples at %.6g Hz\n", kName, player_.name().c_str(), player_.samples(),
+              rate_);
   std::fflush(stdout);
+}
 
-  const auto period_ns = static_cast<std::int64_t>(1e9 / rate);
-  msg::AircraftMotion m;
-  m.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
-  msg::FlightPhase phase;
-  phase.scenario(sc.name);
-  unsigned long long late = 0;
-  std::int64_t longest_late_ns = 0, longest_write_ns = 0;  // the worst hold-ups, and where
-  const bool repeat = args.has("--repeat");
-  double t_offset = 0;
-  offline::FlightFreeze freeze(fade);
-  unsigned long long held_ticks = 0;  // periods the track held its sample (frozen)
-  msg::FlightCommand fc;
-  // A scenario change: loaded off the loop thread (making a track takes a while), then flown
-  // once the cues have faded to rest, from its start, time running on.
-  std::future<config::FlightScenario> loading;
-  unsigned long long loading_id = 0;
-  std::optional<config::FlightScenario> next;
-  bool held_by_instructor = false;  // FREEZE, until RESUME (a scenario change holds it too)
-  double t_last = 0;                // the last sample time published
-  auto answer = [&](unsigned long long id, bool ok, const std::string& why) {
-    phase.last_command_id(id);
-    phase.last_command_accepted(ok);
-    phase.last_command_reason(files::escaped(why, kReasonBytes));  // bounded on the wire too
-    if (!ok)
-      std::printf("%s: command %llu refused: %s\n", kName, id, phase.last_command_reason().c_str());
-  };
-  auto carry_out = [&](const msg::FlightCommand& c) {
-    std::string what;
-    switch (c.kind()) {
-      case msg::FlightCommandKind::FREEZE:
-        held_by_instructor = true;
-        freeze.freeze();
-        what = "frozen";
-        break;
-      case msg::FlightCommandKind::RESUME:
-        held_by_instructor = false;
-        if (!next) freeze.resume();  // otherwise once the new scenario starts
-        what = "resumed";
-        break;
-      case msg::FlightCommandKind::SCENARIO:
-        if (next || loading.valid()) return answer(c.id(), false, "a scenario change is under way");
-        loading = std::async(std::launch::async, [path = scenario_path(c.scenario()), rate] {
-          service::normal_priority();  // off the loop: not at the loop's class it inherited
-          return config::load_flight_scenario(path, rate);
-        });
-        loading_id = c.id();
-        what = "loading scenario " + files::quoted(c.scenario(), 80);
-        break;
-      default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
-        return answer(c.id(), false,
-                      "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
-    }
-    std::printf("%s: %s (from %s)\n", kName, what.c_str(), files::quoted(c.source(), 64).c_str());
-    std::fflush(stdout);
-    if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
-  };
-  std::int64_t deadline = bus::monotonic_ns();
-  std::size_t k = 0;
-  bool first = true;
-  std::uint32_t was_unseen = 0;
-  std::int64_t next_phase_ns = 0;  // the phase is written on change and twice a second: a
-                                   // heartbeat, so that a console sees when the flight stops
-  while (!bus::stop_requested()) {
-    if (k == samples.size()) {
-      if (!repeat) break;
-      k = 0;
-      t_offset += static_cast<double>(samples.size()) / rate;
-    }
-    bus::sleep_until_ns(deadline);
-    bool acked = false;
-    while (commands_in.take(fc)) carry_out(fc), acked = true;
-    if (loading.valid() && loading.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      try {
-        next = loading.get();
-        freeze.freeze();  // fade to rest first
-        answer(loading_id, true, "");
-      } catch (const std::exception& e) {
-        answer(loading_id, false, e.what());
-      }
-      acked = true;
-    }
-    if (next && freeze.weight() == 1) {  // at rest: fly the new scenario from its start
-      sc = std::move(*next);
-      next.reset();
-      k = 0;
-      t_offset = t_last + 1.0 / rate - samples[0].t;
-      held_ticks = 0;
-      phase.scenario(sc.name);
-      if (!held_by_instructor) freeze.resume();
-      std::printf("%s: %s, %zu samples\n", kName, sc.name.c_str(), samples.size());
-      std::fflush(stdout);
-      acked = true;
-    }
-    const offline::AircraftSample s = freeze.step(samples[k], 1.0 / rate);
-    const offline::InfoSample& info = sc.flight.info[k];
+void FlightNode::run() {
+  deadline_ = bus::monotonic_ns();
+  while (!bus::stop_requested() && player_.flying()) {
+    bus::sleep_until_ns(deadline_);
+    bool due = take_commands();
+    due |= take_loaded();
+    due |= start_next();
+    const offline::FlightPlayer::Sample s = player_.step();
     const std::int64_t now = bus::monotonic_ns();
-    if (now > deadline + period_ns / 2) ++late;
-    longest_late_ns = std::max(longest_late_ns, now - deadline);
+    if (now > deadline_ + period_ns_ / 2) ++late_;
+    longest_late_ns_ = std::max(longest_late_ns_, now - deadline_);
     // Held up (a write waited on a reader that died): go on from now rather than in a burst.
-    if (now > deadline + 5 * period_ns) deadline = now;
-    m.header().seq(m.header().seq() + 1);
-    t_last = s.t + t_offset + static_cast<double>(held_ticks) / rate;
-    m.header().sample_time_s(t_last);
-    m.header().origin_stamp_ns(now);
-    m.header().stamp_ns(now);
-    for (std::size_t i = 0; i < 3; ++i) {
-      m.specific_force()[i] = s.f[static_cast<Eigen::Index>(i)];
-      m.body_rate()[i] = s.w[static_cast<Eigen::Index>(i)];
-      m.attitude()[i] = info.attitude[static_cast<Eigen::Index>(i)];
-    }
-    m.airspeed_mps(info.airspeed);
-    m.altitude_m(info.altitude);
-    motion_out.write(m);
-    longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - now);
-    const std::uint32_t unseen = seen.missing();
-    if (first || acked || unseen != was_unseen || s.on_ground != phase.on_ground() ||
-        s.touchdown != phase.touchdown() || s.turbulence != phase.turbulence_level() ||
-        now >= next_phase_ns) {
-      next_phase_ns = now + 500'000'000;
-      phase.header() = m.header();
-      phase.on_ground(s.on_ground);
-      phase.touchdown(s.touchdown);
-      phase.turbulence_level(s.turbulence);
-      phase.frozen(freeze.frozen());
-      phase.scenario_left_s(static_cast<double>(samples.size() - 1 - k) / rate);
-      if (unseen != was_unseen) phase.unseen(seen.peers(unseen));
-      was_unseen = unseen;
-      const std::int64_t before = bus::monotonic_ns();
-      phase_out.write(phase);
-      longest_write_ns = std::max(longest_write_ns, bus::monotonic_ns() - before);
-      first = false;
-    }
-    if (freeze.track_runs())
-      ++k;
-    else
-      ++held_ticks;
-    deadline += period_ns;
+    if (now > deadline_ + 5 * period_ns_) deadline_ = now;
+    publish_motion(s, now);
+    publish_phase(s, now, due);
+    deadline_ += period_ns_;
   }
-  motion_out.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
-  phase_out.wait_for_acks(std::chrono::milliseconds(200));
+}
+
+bool FlightNode::take_commands() {
+  bool any = false;
+  while (commands_in_.take(fc_)) carry_out(fc_), any = true;
+  return any;
+}
+
+void FlightNode::answer(unsigned long long id, bool ok, const std::string& why) {
+  phase_.last_command_id(id);
+  phase_.last_command_accepted(ok);
+  phase_.last_command_reason(files::escaped(why, kReasonBytes));  // bounded on the wire too
+  if (!ok)
+    std::printf("%s: command %llu refused: %s\n", kName, id, phase_.last_command_reason().c_str());
+}
+
+void FlightNode::carry_out(const msg::FlightCommand& c) {
+  std::string what;
+  switch (c.kind()) {
+    case msg::FlightCommandKind::FREEZE:
+      player_.freeze();
+      what = "frozen";
+      break;
+    case msg::FlightCommandKind::RESUME:
+      player_.resume();
+      what = "resumed";
+      break;
+    case msg::FlightCommandKind::SCENARIO:
+      if (player_.switching() || loading_.valid())
+        return answer(c.id(), false, "a scenario change is under way");
+      loading_ = std::async(std::launch::async, [path = scenario_path(c.scenario()), r = rate_] {
+        service::normal_priority();  // off the loop: not at the loop's class it inherited
+        return config::load_flight_scenario(path, r);
+      });
+      loading_id_ = c.id();
+      what = "loading scenario " + files::quoted(c.scenario(), 80);
+      break;
+    default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
+      return answer(c.id(), false,
+                    "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
+  }
+  std::printf("%s: %s (from %s)\n", kName, what.c_str(), files::quoted(c.source(), 64).c_str());
+  std::fflush(stdout);
+  if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
+}
+
+bool FlightNode::take_loaded() {
+  if (!loading_.valid() || loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+    return false;
+  try {
+    config::FlightScenario next = loading_.get();
+    player_.switch_to(next.name, std::move(next.flight));  // fades to rest first
+    answer(loading_id_, true, "");
+  } catch (const std::exception& e) {
+    answer(loading_id_, false, e.what());
+  }
+  return true;
+}
+
+bool FlightNode::start_next() {
+  if (!player_.start_next_at_rest()) return false;
+  phase_.scenario(player_.name());
+  std::printf("%s: %s, %zu samples\n", kName, player_.name().c_str(), player_.samples());
+  std::fflush(stdout);
+  return true;
+}
+
+void FlightNode::publish_motion(const offline::FlightPlayer::Sample& s, std::int64_t now) {
+  m_.header().seq(m_.header().seq() + 1);
+  m_.header().sample_time_s(s.t);
+  m_.header().origin_stamp_ns(now);
+  m_.header().stamp_ns(now);
+  for (std::size_t i = 0; i < 3; ++i) {
+    m_.specific_force()[i] = s.cues.f[static_cast<Eigen::Index>(i)];
+    m_.body_rate()[i] = s.cues.w[static_cast<Eigen::Index>(i)];
+    m_.attitude()[i] = s.info->attitude[static_cast<Eigen::Index>(i)];
+  }
+  m_.airspeed_mps(s.info->airspeed);
+  m_.altitude_m(s.info->altitude);
+  motion_out_.write(m_);
+  longest_write_ns_ = std::max(longest_write_ns_, bus::monotonic_ns() - now);
+}
+
+// On a flag's change, an answer, a change in what it cannot see, and twice a second.
+void FlightNode::publish_phase(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due) {
+  const std::uint32_t unseen = seen_->missing();
+  if (!(first_ || due || unseen != was_unseen_ || s.cues.on_ground != phase_.on_ground() ||
+        s.cues.touchdown != phase_.touchdown() || s.cues.turbulence != phase_.turbulence_level() ||
+        now >= next_phase_ns_))
+    return;
+  next_phase_ns_ = now + 500'000'000;
+  phase_.header() = m_.header();
+  phase_.on_ground(s.cues.on_ground);
+  phase_.touchdown(s.cues.touchdown);
+  phase_.turbulence_level(s.cues.turbulence);
+  phase_.frozen(player_.frozen());
+  phase_.scenario_left_s(s.left_s);
+  if (unseen != was_unseen_) phase_.unseen(seen_->peers(unseen));
+  was_unseen_ = unseen;
+  const std::int64_t before = bus::monotonic_ns();
+  phase_out_.write(phase_);
+  longest_write_ns_ = std::max(longest_write_ns_, bus::monotonic_ns() - before);
+  first_ = false;
+}
+
+void FlightNode::report() {
+  motion_out_.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
+  phase_out_.wait_for_acks(std::chrono::milliseconds(200));
   std::printf(
       "%s: published %llu samples, %llu late by more than half a period, longest late %.1f ms, "
       "longest write %.1f ms\n",
-      kName, static_cast<unsigned long long>(m.header().seq()), late,
-      static_cast<double>(longest_late_ns) / 1e6, static_cast<double>(longest_write_ns) / 1e6);
+      kName, static_cast<unsigned long long>(m_.header().seq()), late_,
+      static_cast<double>(longest_late_ns_) / 1e6, static_cast<double>(longest_write_ns_) / 1e6);
+}
+
+int run(cli::Args& args) {
+  Config cfg = load(args);
+  if (args.has("--dump-track")) dump_track(args.get("--dump-track"), cfg.scenario.flight.track);
+  const long wait_for = args.get_int("--wait-subscribers", 0, 64);
+  FlightNode node(args, std::move(cfg));
+  node.wait_for_subscribers(wait_for);
+  node.run();
+  node.report();
   return 0;
 }
 
