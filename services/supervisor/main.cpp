@@ -70,130 +70,179 @@ Config load(const cli::Args& args) {
   return c;
 }
 
-int run(cli::Args& args) {
-  const Config cfg = load(args);
-  const double dt = cfg.dt;
-  const std::string& pilot = cfg.pilot;
-  const config::ParamSetFile& initial = cfg.initial;
-  const std::optional<supervisor::Schedule>& schedule = cfg.schedule;
-  supervisor::Supervisor sup({initial.configuration, initial.params}, dt, schedule);
-  sup.set_pilot_name(pilot);
-  // Another pilot, asked for by the instructor: the profile from this computer's configs/pilots/
-  // (the name must be a plain name: no path), loaded and checked whole before anything changes.
-  const auto select_pilot = [&](const std::string& name,
-                                const supervisor::Origin& from) -> supervisor::Result {
-    std::string why;
-    if (!service::plain_name("pilot", name, &why) || name.find('/') != std::string::npos ||
-        name[0] == '.')
-      return {false, why.empty() ? "pilot " + files::quoted(name) + " is not a profile name" : why};
-    try {
-      const config::PilotProfile prof =
-          config::load_pilot(service::config_dir() + "/pilots/" + name + ".yaml");
-      const config::ParamSetFile set = config::load_param_set(prof.params, dt);
-      std::optional<supervisor::Schedule> sched;
-      if (!prof.schedule.empty()) sched = config::load_schedule(prof.schedule, dt);
-      return sup.select_pilot(prof.pilot, {set.configuration, set.params}, std::move(sched), from);
-    } catch (const std::exception& e) {
-      return {false, e.what()};
-    }
-  };
+// The supervisor service: the core (supervisor::Supervisor) owns the target set; this node reads
+// requests and phases, publishes the targets on each change and the status.
+class SupervisorNode {
+ public:
+  SupervisorNode(cli::Args& args, const Config& cfg);
+  SupervisorNode(const SupervisorNode&) = delete;
+  SupervisorNode& operator=(const SupervisorNode&) = delete;
+  void run();  // each 20 ms, until a stop is requested
 
-  bus::Participant part(service::participant_options(args, kName));
-  bus::Reader<msg::ParamRequest, msg::ParamRequestPubSubType> requests(
-      part, bus::topic::kParamRequest, "command");
-  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phases(part, bus::topic::kFlightPhase,
-                                                                   "state");
-  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out(
-      part, bus::topic::kParamTargets, "state");
-  bus::Writer<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> status_out(
-      part, bus::topic::kSupervisorStatus, "state");
+ private:
+  bool take_requests();  // 1
+  supervisor::Result answer(msg::ParamRequest& req);
+  supervisor::Result select_pilot(const std::string& name, const supervisor::Origin& from);
+  bool take_phases();  // 2
+  void publish_targets();
+  void publish_status(std::int64_t now);  // 3
 
-  msg::ParamTargets targets;
-  msg::SupervisorStatus st;
-  st.pilot(pilot);
-  auto publish_targets = [&] {
-    targets.header().seq(targets.header().seq() + 1);
-    targets.header().stamp_ns(bus::monotonic_ns());
-    targets.revision(sup.revision());
-    targets.set_name(sup.target().name);
-    targets.cost_order(std::string(washout::cost_order_name(sup.target().params.cost_order)));
-    service::fill_params(targets.params(), sup.target().params);
-    targets_out.write(targets);
-    std::printf("%s: target %s, revision %llu (%s)\n", kName, sup.target().name.c_str(),
-                static_cast<unsigned long long>(sup.revision()), sup.phase().c_str());
-    std::fflush(stdout);
-  };
+  const double dt_;
+  supervisor::Supervisor sup_;
+  bus::Participant part_;
+  bus::Reader<msg::ParamRequest, msg::ParamRequestPubSubType> requests_;
+  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phases_;
+  bus::Writer<msg::ParamTargets, msg::ParamTargetsPubSubType> targets_out_;
+  bus::Writer<msg::SupervisorStatus, msg::SupervisorStatusPubSubType> status_out_;
+  msg::ParamTargets targets_;
+  msg::SupervisorStatus st_;
+  msg::ParamRequest req_;
+  msg::FlightPhase phase_;
+  std::uint64_t published_changes_ = 0;
+  std::int64_t next_status_ = 0;
+};
+
+SupervisorNode::SupervisorNode(cli::Args& args, const Config& cfg)
+    : dt_(cfg.dt),
+      sup_({cfg.initial.configuration, cfg.initial.params}, cfg.dt, cfg.schedule),
+      part_(service::participant_options(args, kName)),
+      requests_(part_, bus::topic::kParamRequest, "command"),
+      phases_(part_, bus::topic::kFlightPhase, "state"),
+      targets_out_(part_, bus::topic::kParamTargets, "state"),
+      status_out_(part_, bus::topic::kSupervisorStatus, "state") {
+  sup_.set_pilot_name(cfg.pilot);
+  st_.pilot(cfg.pilot);
   publish_targets();
   service::announce_ready(kName);
+}
 
-  msg::ParamRequest req;
-  msg::FlightPhase phase;
-  std::uint64_t published_changes = 0;
-  std::int64_t next_status = 0;
+void SupervisorNode::run() {
   while (!bus::stop_requested()) {
-    bool changed = false;
-    while (requests.take(req)) {  // 1
-      const auto origin = [&] {
-        return supervisor::Origin{part.sender_of(requests.info()), req.source(), wall_ns()};
-      };
-      supervisor::Result r;
-      std::string bad;
-      if (!service::plain_name("source", req.source(), &bad)) {
-        r = {false, bad};  // nothing it says is echoed whole
-        req.source("?");
-      } else if (req.kind() == msg::ParamRequestKind::SET_ONE) {
-        r = sup.set_one(req.name(), req.value(), origin());
-      } else if (req.kind() == msg::ParamRequestKind::SELECT_PILOT) {
-        r = select_pilot(req.name(), origin());
-      } else if (req.kind() != msg::ParamRequestKind::SET_ALL) {
-        r = {false, "unknown request kind " + std::to_string(static_cast<unsigned>(req.kind()))};
-      } else {
-        supervisor::NamedSet set;
-        std::string why;
-        r = set_from_request(req, set, &why) ? sup.set_all(set, origin())
-                                             : supervisor::Result{false, why};
-      }
-      st.last_request_id(req.id());
-      st.last_request_accepted(r.accepted);
-      st.last_request_reason(r.reason);
-      // The sender by its authenticated identity (--security), and what it says it is.
-      std::printf("%s: request %llu from %s (says %s) %s%s\n", kName,
-                  static_cast<unsigned long long>(req.id()),
-                  part.sender_of(requests.info()).c_str(), req.source().c_str(),
-                  r.accepted ? "applied" : "refused: ", r.reason.c_str());
-      if (r.accepted) publish_targets();
-      changed = true;
-    }
-    while (phases.take(phase)) {  // 2
-      if (sup.on_phase({phase.on_ground(), phase.touchdown(), phase.turbulence_level()}, wall_ns()))
-        publish_targets();
-      changed = true;
-    }
+    bool changed = take_requests();
+    changed |= take_phases();
     const std::int64_t now = bus::monotonic_ns();
-    if (changed || now >= next_status) {  // 3
-      st.header().seq(st.header().seq() + 1);
-      st.header().stamp_ns(now);
-      st.active_set(sup.target().name);
-      st.schedule_phase(sup.phase());
-      st.pilot(sup.pilot());
-      st.modified(sup.modified());
-      if (sup.changes() != published_changes) {  // the history only when it changed
-        published_changes = sup.changes();
-        st.history().clear();
-        for (const supervisor::Change& c : sup.history()) {
-          msg::ChangeRecord rec;
-          rec.wall_time_ns(c.origin.wall_ns);
-          rec.who(c.origin.who);
-          rec.source(c.origin.source);
-          rec.what(c.what);
-          st.history().push_back(rec);
-        }
-      }
-      status_out.write(st);
-      next_status = now + 1'000'000'000;
-    }
+    if (changed || now >= next_status_) publish_status(now);
     bus::sleep_until_ns(now + 20'000'000);
   }
+}
+
+// Another pilot, asked for by the instructor: the profile from this computer's configs/pilots/
+// (the name must be a plain name: no path), loaded and checked whole before anything changes.
+supervisor::Result SupervisorNode::select_pilot(const std::string& name,
+                                                const supervisor::Origin& from) {
+  std::string why;
+  if (!service::plain_name("pilot", name, &why) || name.find('/') != std::string::npos ||
+      name[0] == '.')
+    return {false, why.empty() ? "pilot " + files::quoted(name) + " is not a profile name" : why};
+  try {
+    const config::PilotProfile prof =
+        config::load_pilot(service::config_dir() + "/pilots/" + name + ".yaml");
+    const config::ParamSetFile set = config::load_param_set(prof.params, dt_);
+    std::optional<supervisor::Schedule> sched;
+    if (!prof.schedule.empty()) sched = config::load_schedule(prof.schedule, dt_);
+    return sup_.select_pilot(prof.pilot, {set.configuration, set.params}, std::move(sched), from);
+  } catch (const std::exception& e) {
+    return {false, e.what()};
+  }
+}
+
+supervisor::Result SupervisorNode::answer(msg::ParamRequest& req) {
+  const auto origin = [&] {
+    return supervisor::Origin{part_.sender_of(requests_.info()), req.source(), wall_ns()};
+  };
+  std::string bad;
+  if (!service::plain_name("source", req.source(), &bad)) {
+    req.source("?");
+    return {false, bad};  // nothing it says is echoed whole
+  }
+  switch (req.kind()) {
+    case msg::ParamRequestKind::SET_ONE:
+      return sup_.set_one(req.name(), req.value(), origin());
+    case msg::ParamRequestKind::SELECT_PILOT:
+      return select_pilot(req.name(), origin());
+    case msg::ParamRequestKind::SET_ALL: {
+      supervisor::NamedSet set;
+      std::string why;
+      return set_from_request(req, set, &why) ? sup_.set_all(set, origin())
+                                              : supervisor::Result{false, why};
+    }
+    default:
+      return {false, "unknown request kind " + std::to_string(static_cast<unsigned>(req.kind()))};
+  }
+}
+
+// Each request validated as a set, applied whole (a new revision published) or refused; either
+// way acked in the status with a reason.
+bool SupervisorNode::take_requests() {
+  bool any = false;
+  while (requests_.take(req_)) {
+    const supervisor::Result r = answer(req_);
+    st_.last_request_id(req_.id());
+    st_.last_request_accepted(r.accepted);
+    st_.last_request_reason(r.reason);
+    // The sender by its authenticated identity (--security), and what it says it is.
+    std::printf("%s: request %llu from %s (says %s) %s%s\n", kName,
+                static_cast<unsigned long long>(req_.id()),
+                part_.sender_of(requests_.info()).c_str(), req_.source().c_str(),
+                r.accepted ? "applied" : "refused: ", r.reason.c_str());
+    if (r.accepted) publish_targets();
+    any = true;
+  }
+  return any;
+}
+
+// The flight phase flags: the schedule may switch the target set.
+bool SupervisorNode::take_phases() {
+  bool any = false;
+  while (phases_.take(phase_)) {
+    if (sup_.on_phase({phase_.on_ground(), phase_.touchdown(), phase_.turbulence_level()},
+                      wall_ns()))
+      publish_targets();
+    any = true;
+  }
+  return any;
+}
+
+void SupervisorNode::publish_targets() {
+  targets_.header().seq(targets_.header().seq() + 1);
+  targets_.header().stamp_ns(bus::monotonic_ns());
+  targets_.revision(sup_.revision());
+  targets_.set_name(sup_.target().name);
+  targets_.cost_order(std::string(washout::cost_order_name(sup_.target().params.cost_order)));
+  service::fill_params(targets_.params(), sup_.target().params);
+  targets_out_.write(targets_);
+  std::printf("%s: target %s, revision %llu (%s)\n", kName, sup_.target().name.c_str(),
+              static_cast<unsigned long long>(sup_.revision()), sup_.phase().c_str());
+  std::fflush(stdout);
+}
+
+// On every change and every second; the history only when it changed.
+void SupervisorNode::publish_status(std::int64_t now) {
+  st_.header().seq(st_.header().seq() + 1);
+  st_.header().stamp_ns(now);
+  st_.active_set(sup_.target().name);
+  st_.schedule_phase(sup_.phase());
+  st_.pilot(sup_.pilot());
+  st_.modified(sup_.modified());
+  if (sup_.changes() != published_changes_) {
+    published_changes_ = sup_.changes();
+    st_.history().clear();
+    for (const supervisor::Change& c : sup_.history()) {
+      msg::ChangeRecord rec;
+      rec.wall_time_ns(c.origin.wall_ns);
+      rec.who(c.origin.who);
+      rec.source(c.origin.source);
+      rec.what(c.what);
+      st_.history().push_back(rec);
+    }
+  }
+  status_out_.write(st_);
+  next_status_ = now + 1'000'000'000;
+}
+
+int run(cli::Args& args) {
+  SupervisorNode node(args, load(args));
+  node.run();
   return 0;
 }
 
