@@ -131,7 +131,7 @@ bool MotionBase::engage(std::string* why) {
   }
   st_.mode = Mode::kEngaging;
   have_cmd_ = false;  // commands from before the engage are not followed
-  behind_ = 0;
+  order_ = StreamOrder{};
   cmd_age_ = 0;
   start_profile({g_.neutral});
   return true;
@@ -193,18 +193,17 @@ void MotionBase::command(const BaseCommand& c) {
     ++st_.stale_commands;
     return;
   }
-  // A new stream: the first command, a new epoch (a restarted flight model), or kRestartAfter
-  // commands in a row not after the last one taken but in order among themselves (time gone
-  // back in the same epoch, or one command far ahead that would make every later one stale).
-  bool restart = !have_cmd_ || c.epoch != cmd_.epoch;
-  if (!restart && !(c.sample_time > cmd_.sample_time)) {
+  // A new stream by the one rule (StreamOrder): the first command, a new epoch (a restarted
+  // flight model), or kRestartAfter commands in a row not after the last one taken but in order
+  // among themselves (time gone back in the same epoch, or one far ahead).
+  const StreamOrder::Verdict order = order_.classify(c.sample_time, c.epoch);
+  if (order == StreamOrder::Verdict::kStale) {
     ++st_.stale_commands;  // not after the previous (a repeat, or time gone back): not fresh
-    behind_ = behind_ > 0 && c.sample_time > behind_t_ ? behind_ + 1 : 1;
-    behind_t_ = c.sample_time;
-    if (behind_ < kRestartAfter) return;
-    restart = true;
+    return;
   }
-  behind_ = 0;
+  const bool restart = order == StreamOrder::Verdict::kRestart;
+  if (restart && have_cmd_ && !(c.sample_time > cmd_.sample_time) && c.epoch == cmd_.epoch)
+    ++st_.stale_commands;  // the third of a run gone back: counted stale, as the two before
   if (restart && have_cmd_) ++st_.stream_restarts;
   // Speed and acceleration of the command from its sample times; zero across a gap, at first
   // and at a restart.
@@ -232,6 +231,7 @@ void MotionBase::command(const BaseCommand& c) {
   }
   cmd_ = c;
   have_cmd_ = true;
+  order_.take(c.sample_time, c.epoch);
   cmd_age_ = 0;
 }
 

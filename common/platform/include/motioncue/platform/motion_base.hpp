@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/math/stream_order.hpp"
 #include "motioncue/platform/actuator_limiter.hpp"
 #include "motioncue/platform/kinematics.hpp"
 #include "motioncue/platform/profile.hpp"
@@ -156,15 +157,13 @@ class MotionBase {
   BaseCommand cmd_;
   Lengths cmd_v_{}, cmd_a_{};
   bool have_cmd_ = false;
-  const char* cmd_wrong_ = nullptr;        // why the followed command is not to be followed, if so
-  static constexpr int kRestartAfter = 3;  // stale commands in a row, in order: a new stream
-  int behind_ = 0;                         // such commands so far
-  double behind_t_ = 0;                    // the last one's sample time
-  double cmd_age_ = 0;                     // s: since the last fresh command arrived
-  double engaged_t_ = 0;                   // s: since ENGAGED was entered (for the first command)
-  bool live_ = false;                      // engaged and following (a fresh command came since)
-  double live_t_ = 0;                      // s: since following began (the fade-in)
-  double now_ = 0;                         // s: servo time
+  const char* cmd_wrong_ = nullptr;  // why the followed command is not to be followed, if so
+  StreamOrder order_;     // which command follows, which is stale, when the stream starts again
+  double cmd_age_ = 0;    // s: since the last fresh command arrived
+  double engaged_t_ = 0;  // s: since ENGAGED was entered (for the first command)
+  bool live_ = false;     // engaged and following (a fresh command came since)
+  double live_t_ = 0;     // s: since following began (the fade-in)
+  double now_ = 0;        // s: servo time
   // The least delay seen from a command's sample time to its arrival (servo time minus sample
   // time), relaxing upward: a command taken a tick late is extrapolated from its own time.
   double latency_ = 0;

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "motioncue/math/stream_order.hpp"
+
 namespace motioncue::stages {
 
 // The step of a service that runs on each sample: dt from the samples' own times, guarded.
@@ -12,18 +14,17 @@ namespace motioncue::stages {
 // min_periods after it is skipped too (a step of 1e-9 s would make the derivatives the filter
 // forms, such as the angular acceleration at the pilot's head, absurd); a gap (pause, lost
 // samples) steps at most max_periods.
-// It follows a stream that starts again: at once when the epoch changes (a restarted writer),
-// and after kRestartAfter samples in a row that are not after the last one taken but are in order
-// among themselves (a writer whose time went back, or one sample far ahead, say at 1e12 s, that
-// would otherwise make every later sample "old" for good). Either steps the nominal dt, and
-// counts a restart.
+// It follows a stream that starts again, by the one rule every stage keeps (StreamOrder): at
+// once when the epoch changes (a restarted writer), and after kRestartAfter samples in a row
+// that are not after the last one taken but are in order among themselves. Either steps the
+// nominal dt, and counts a restart.
 class StepGuard {
  public:
-  static constexpr int kRestartAfter = 3;
+  static constexpr int kRestartAfter = StreamOrder::kRestartAfter;
   explicit StepGuard(double nominal_dt, double max_periods = 5, double min_periods = 0.25)
       : dt_(nominal_dt), max_(max_periods), min_(min_periods) {}
   std::optional<double> dt(double sample_time, std::uint64_t epoch = 0);
-  bool started() const { return started_; }
+  bool started() const { return order_.started(); }
   unsigned long long clamped() const { return clamped_; }
   unsigned long long out_of_order() const { return out_of_order_; }
   unsigned long long too_soon() const { return too_soon_; }
@@ -31,12 +32,8 @@ class StepGuard {
   unsigned long long restarts() const { return restarts_; }
 
  private:
-  std::optional<double> restart(double t, std::uint64_t epoch);
-  double dt_, max_, min_, prev_ = 0;
-  bool started_ = false;
-  std::uint64_t epoch_ = 0;
-  int behind_ = 0;       // samples in a row not after prev_, each after the one before it
-  double behind_t_ = 0;  // the last of them
+  double dt_, max_, min_;
+  StreamOrder order_;
   unsigned long long clamped_ = 0, out_of_order_ = 0, too_soon_ = 0, non_finite_ = 0, restarts_ = 0;
 };
 
