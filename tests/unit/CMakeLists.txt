@@ -2,7 +2,8 @@ motioncue_test(test_washout
   SOURCES washout/test_frames.cpp washout/test_cost.cpp washout/test_transfer_functions.cpp
           washout/test_adaptation.cpp washout/test_gradient.cpp washout/test_washback.cpp
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
-          washout/test_tilt_accel.cpp washout/test_golden.cpp
+          washout/test_tilt_accel.cpp washout/test_golden.cpp washout/test_reference.cpp
+          ${CMAKE_SOURCE_DIR}/tests/support/reference_washout.cpp
   LIBS motioncue_washout motioncue_config)
 motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp config/test_read_file.cpp
                LIBS motioncue_config motioncue_files)
