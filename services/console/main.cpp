@@ -828,70 +828,6 @@ int do_history(Station& st, std::ostream& out) {
   return 0;
 }
 
-int subcommand(Station& st, const cli::Args& args) {
-  const std::vector<std::string>& w = args.rest();
-  const std::string& cmd = w[0];
-  auto need = [&](std::size_t n) {
-    if (w.size() != n + 1)
-      throw cli::UsageError(cmd + " takes " + std::to_string(n) + " argument(s)");
-  };
-  if (cmd == "status") {
-    need(0);
-    st.wait(
-        [](const View& v) {
-          return v.have_platform && v.have_supervisor && v.have_status && v.have_phase;
-        },
-        std::chrono::seconds(3));
-    const View v = st.view();
-    std::cout << service::fit_bar(status_items(v, Alarms{}, Clock::now()), 10000) << "\n";
-    return v.have_platform || v.have_supervisor ? 0 : 3;
-  }
-  if (cmd == "list" || cmd == "get") {
-    need(cmd == "get" ? 1 : 0);
-    const washout::ParamSpec* one = nullptr;
-    if (cmd == "get") {
-      const service::NameMatch m = service::match_param(w[1]);
-      if (!m.spec) {
-        std::cout << "unknown parameter " << files::quoted(w[1]) << "\n";
-        return 1;
-      }
-      one = m.spec;
-    }
-    if (!st.wait([](const View& v) { return v.have_targets && v.have_status; },
-                 std::chrono::seconds(5))) {
-      std::cout << "no answer: no supervisor or washout\n";
-      return 3;
-    }
-    const View v = st.view();
-    for (const auto& s : washout::ParamSchema::instance().specs())
-      if (!one || &s == one) describe(v, s, std::cout);
-    return 0;
-  }
-  if (cmd == "set") return need(2), do_set(st, w[1], w[2], std::cout);
-  if (cmd == "load") return need(1), do_load(st, w[1], std::cout);
-  if (cmd == "store") return need(1), do_store(st, w[1], args.has("--force"), std::cout);
-  if (cmd == "history") return need(0), do_history(st, std::cout);
-  if (cmd == "pilot") return need(1), do_pilot(st, w[1], std::cout);
-  if (cmd == "engage")
-    return need(0), do_motion(st, msg::MotionCommandKind::ENGAGE, "engaging", std::cout);
-  if (cmd == "park")
-    return need(0), do_motion(st, msg::MotionCommandKind::PARK, "parking", std::cout);
-  if (cmd == "estop")
-    return need(0),
-           do_motion(st, msg::MotionCommandKind::EMERGENCY_STOP, "MOTION STOPPED", std::cout);
-  if (cmd == "reset")
-    return need(0), do_motion(st, msg::MotionCommandKind::RESET_FAULT, "reset", std::cout);
-  if (cmd == "freeze")
-    return need(0), do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", std::cout);
-  if (cmd == "resume")
-    return need(0), do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", std::cout);
-  if (cmd == "scenario")
-    return need(1), do_flight(st, msg::FlightCommandKind::SCENARIO,
-                              "scenario " + w[1] + " loaded: the cues fade to rest, then it starts",
-                              std::cout, w[1]);
-  throw cli::UsageError("unknown subcommand " + files::quoted(cmd) + " (see --help)");
-}
-
 // ---- interactive ----
 
 // The terminal: line 1 the status bar, lines 2.. a scroll region for the menu and answers.
@@ -1098,6 +1034,234 @@ bool confirm(Screen& scr, const std::string& question) {
   return g == Got::kLine && line == "yes";
 }
 
+// What a command acts with: the station, the screen in the interactive menu (null for a
+// subcommand), --force, and where its answer goes.
+struct Ctx {
+  Station& st;
+  Screen* scr;
+  bool force;
+  std::ostream& out;
+};
+
+int do_status(Station& st, std::ostream& out) {
+  st.wait(
+      [](const View& v) {
+        return v.have_platform && v.have_supervisor && v.have_status && v.have_phase;
+      },
+      std::chrono::seconds(3));
+  const View v = st.view();
+  out << service::fit_bar(status_items(v, Alarms{}, Clock::now()), 10000) << "\n";
+  return v.have_platform || v.have_supervisor ? 0 : 3;
+}
+
+// Every parameter, or the one named.
+int do_list(Station& st, const std::string* name, std::ostream& out) {
+  const washout::ParamSpec* one = nullptr;
+  if (name != nullptr) {
+    const service::NameMatch m = service::match_param(*name);
+    if (!m.spec) {
+      out << "unknown parameter " << files::quoted(*name) << "\n";
+      return 1;
+    }
+    one = m.spec;
+  }
+  if (!st.wait([](const View& v) { return v.have_targets && v.have_status; },
+               std::chrono::seconds(5))) {
+    out << "no answer: no supervisor or washout\n";
+    return 3;
+  }
+  const View v = st.view();
+  for (const auto& s : washout::ParamSchema::instance().specs())
+    if (!one || &s == one) describe(v, s, out);
+  return 0;
+}
+
+// A store from the menu asks before it replaces a file; a subcommand needs --force.
+int store_command(Ctx& c, const std::string& path) {
+  bool force = c.force;
+  if (c.scr != nullptr && file_exists(path)) {
+    force = confirm(*c.scr, path + " exists: replace it?");
+    if (!force) {
+      c.out << "not stored\n";
+      return 1;
+    }
+  }
+  return do_store(c.st, path, force, c.out);
+}
+
+// One row per instructor command: its subcommand (its arguments and help), its key in the
+// interactive menu (with the argument it asks for and a yes it wants first), and what it does.
+// The subcommands, the menu and the help all come from this table.
+struct Command {
+  const char* word;   // the subcommand; empty for a menu-only entry
+  const char* args;   // its arguments, for the help and their count
+  const char* help;   // the help's text (a new line continues it)
+  char key;           // the menu key; 0 when not in the menu
+  const char* label;  // the menu's text, and its short form below 80 columns
+  const char* short_label;
+  const char* prompt;   // menu: the argument asked for; nullptr when none
+  const char* confirm;  // menu: the question a yes is wanted for first; nullptr when none
+  const char* refused;  // menu: said when that yes is not given
+  int (*act)(Ctx&, const std::vector<std::string>&);
+};
+
+using Kind = msg::MotionCommandKind;
+using FKind = msg::FlightCommandKind;
+const std::string kScenarioLoaded = " loaded: the cues fade to rest, then it starts";
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table{
+      {"status", "", "motion mode, active set, pilot, phase, rate limiting", 0, "", "", nullptr,
+       nullptr, nullptr, [](Ctx& c, const auto&) { return do_status(c.st, c.out); }},
+      {"list", "", "every parameter: present value, target, bounds, rate limit", 0, "", "", nullptr,
+       nullptr, nullptr, [](Ctx& c, const auto&) { return do_list(c.st, nullptr, c.out); }},
+      {"get", "NAME", "one parameter (any letter case)", 0, "", "", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto& w) { return do_list(c.st, &w[0], c.out); }},
+      {"set", "NAME VALUE", "change one parameter (in its file unit; checked first)", 0, "", "",
+       nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto& w) { return do_set(c.st, w[0], w[1], c.out); }},
+      {"", "", "", '1', "display/change a parameter", "parameter", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) { return parameters(c.st, *c.scr), 0; }},
+      {"load", "FILE.yaml", "make a complete set the target", '2', "load a complete set from file",
+       "load", "file to load (Enter: back): ", nullptr, nullptr,
+       [](Ctx& c, const auto& w) { return do_load(c.st, w[0], c.out); }},
+      {"store", "FILE.yaml",
+       "write the complete target set to a file, with who, when\nand its base set (--force "
+       "replaces an existing file)",
+       '3', "store the complete set to file", "store", "file to store (Enter: back): ", nullptr,
+       nullptr, [](Ctx& c, const auto& w) { return store_command(c, w[0]); }},
+      {"history", "",
+       "the supervisor's latest changes and the washout's target sets: when,\nwhat, who", 'h',
+       "change history", "history", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) { return do_history(c.st, c.out); }},
+      {"pilot", "NAME",
+       "another pilot's profile (set and schedule) from the\nsupervisor computer's configs/pilots/",
+       'p', "choose a pilot", "pilot", "pilot profile on the supervisor's computer (Enter: back): ",
+       nullptr, nullptr, [](Ctx& c, const auto& w) { return do_pilot(c.st, w[0], c.out); }},
+      {"engage", "", "engage the motion base (a motion command, straight to the platform)", '4',
+       "engage motion (asks)", "engage", nullptr, "engage the motion base?",
+       "not engaged: nothing sent",
+       [](Ctx& c, const auto&) { return do_motion(c.st, Kind::ENGAGE, "engaging", c.out); }},
+      {"park", "", "park the motion base", '5', "park motion", "park", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) { return do_motion(c.st, Kind::PARK, "parking", c.out); }},
+      {"estop", "", "emergency stop (in the menu: Enter alone)", 0, "", "", nullptr, nullptr,
+       nullptr,
+       [](Ctx& c, const auto&) {
+         return do_motion(
+             c.st, Kind::EMERGENCY_STOP,
+             c.scr ? "MOTION STOPPED (emergency stop sent to the platform)" : "MOTION STOPPED",
+             c.out);
+       }},
+      {"reset", "", "clear a fault or a latched emergency stop", '6',
+       "reset a fault or emergency stop", "reset", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) { return do_motion(c.st, Kind::RESET_FAULT, "reset", c.out); }},
+      {"freeze", "", "freeze the flight (the cues fade to rest)", '7', "freeze the flight",
+       "freeze", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) { return do_flight(c.st, FKind::FREEZE, "flight frozen", c.out); }},
+      {"resume", "", "resume the flight", '8', "resume the flight", "resume", nullptr, nullptr,
+       nullptr,
+       [](Ctx& c, const auto&) { return do_flight(c.st, FKind::RESUME, "flight resumed", c.out); }},
+      {"scenario", "NAME|FILE",
+       "fly another scenario (a name in the flight computer's\nconfigs/scenarios/, or a file "
+       "there), after a fade to rest",
+       '9', "fly another scenario", "scenario",
+       "scenario name or file on the flight computer (Enter: back): ", nullptr, nullptr,
+       [](Ctx& c, const auto& w) {
+         return do_flight(c.st, FKind::SCENARIO, "scenario " + w[0] + kScenarioLoaded, c.out, w[0]);
+       }},
+      {"", "", "", 'a', "acknowledge the alarm", "ack alarm", nullptr, nullptr, nullptr,
+       [](Ctx& c, const auto&) {
+         return c.scr->acknowledge(), c.out << "alarm acknowledged\n", 0;
+       }},
+      {"", "", "", 'm', "mute/unmute the rate-limiting bell", "mute bell", nullptr, nullptr,
+       nullptr,
+       [](Ctx& c, const auto&) {
+         c.out << (c.scr->toggle_mute() ? "rate-limiting bell muted\n" : "rate-limiting bell on\n");
+         return 0;
+       }},
+  };
+  return table;
+}
+
+std::size_t arg_count(const Command& c) {
+  std::istringstream in(c.args);
+  std::size_t n = 0;
+  for (std::string w; in >> w;) ++n;
+  return n;
+}
+
+// The subcommands' help, from the table.
+std::string subcommand_help() {
+  std::string h = "subcommands (none: the interactive menu):\n";
+  for (const Command& c : commands()) {
+    if (*c.word == '\0') continue;
+    std::string head = std::string("  ") + c.word + (*c.args ? std::string(" ") + c.args : "");
+    head.resize(std::max<std::size_t>(head.size() + 1, 23), ' ');
+    std::string text = c.help;
+    for (std::size_t at = 0; (at = text.find('\n', at)) != std::string::npos; at += 24)
+      text.insert(at + 1, std::string(23, ' '));
+    h += head + text + "\n";
+  }
+  return h + "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 not confirmed, 4 cancelled";
+}
+
+// The menu, from the table, its entries packed into lines of `columns`.
+std::string menu_text(int columns) {
+  const bool wide = columns >= 80;
+  const std::size_t width = static_cast<std::size_t>(std::max(columns, 40) - 1);
+  std::vector<std::string> entries;
+  for (const Command& c : commands())
+    if (c.key != 0)
+      entries.push_back(std::string(1, c.key) + (wide ? "  " : " ") +
+                        (wide ? c.label : c.short_label));
+  entries.push_back(wide ? "q  quit the console (motion goes on)" : "q quit");
+  std::string out = "\nmotioncue instructor station\n", line;
+  for (const std::string& e : entries) {
+    if (!line.empty() && line.size() + 3 + e.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "  " : "   ") + e;
+  }
+  return out + line + "\n  Enter alone stops the motion; Ctrl-C cancels what is pending.\n";
+}
+
+const Command* find_command(const std::string& word, char key) {
+  for (const Command& c : commands())
+    if ((!word.empty() && word == c.word) || (key != 0 && key == c.key)) return &c;
+  return nullptr;
+}
+
+int subcommand(Station& st, const cli::Args& args) {
+  const std::vector<std::string>& w = args.rest();
+  const Command* c = find_command(w[0], 0);
+  if (c == nullptr)
+    throw cli::UsageError("unknown subcommand " + files::quoted(w[0]) + " (see --help)");
+  if (w.size() != arg_count(*c) + 1)
+    throw cli::UsageError(w[0] + " takes " + std::to_string(arg_count(*c)) + " argument(s)");
+  Ctx ctx{st, nullptr, args.has("--force"), std::cout};
+  return c->act(ctx, std::vector<std::string>(w.begin() + 1, w.end()));
+}
+
+// A menu entry: its argument asked for, its yes, then what it does. False when it prints
+// nothing more (it went back, or was cancelled).
+bool menu_entry(Ctx& ctx, const Command& c) {
+  std::vector<std::string> args;
+  if (c.prompt != nullptr) {
+    std::string line;
+    const Got g = ask(*ctx.scr, c.prompt, &line);
+    if (g == Got::kInterrupted) cancelled(*ctx.scr);
+    if (g != Got::kLine || line.empty()) return false;
+    args.push_back(line);
+  }
+  if (c.confirm != nullptr && !confirm(*ctx.scr, c.confirm)) {
+    say(*ctx.scr, std::string(c.refused) + "\n");
+    return false;
+  }
+  c.act(ctx, args);
+  return true;
+}
+
 int interactive(Station& st) {
   Screen scr(st);
   struct sigaction sa {};
@@ -1107,24 +1271,9 @@ int interactive(Station& st) {
   sa.sa_handler = on_resize;
   sigaction(SIGWINCH, &sa, nullptr);
   st.on_waiting([&](const std::string& text) { say(scr, text); });
-  const char* wide =
-      "\nmotioncue instructor station\n"
-      "  1  display/change a parameter     h  change history   p  choose a pilot\n"
-      "  2  load a complete set from file  3  store the complete set to file\n"
-      "  4  engage motion (asks)   5  park motion   6  reset a fault or emergency stop\n"
-      "  7  freeze the flight  8  resume the flight  9  fly another scenario\n"
-      "  a  acknowledge the alarm   m  mute/unmute the rate-limiting bell\n"
-      "  q  quit the console (motion goes on)   Ctrl-C cancels what is pending\n"
-      "  Enter alone stops the motion.\n";
-  const char* narrow =  // below 80 columns: the same in five lines
-      "\nmotioncue instructor station\n"
-      " 1 parameter  2 load  3 store  h history  p pilot\n"
-      " 4 engage  5 park  6 reset  7 freeze  8 resume\n"
-      " 9 scenario  a ack alarm  m mute bell  q quit\n"
-      " Enter alone stops the motion; Ctrl-C cancels.\n";
-  std::string choice, line;
+  std::string choice;
   while (true) {
-    say(scr, scr.columns() >= 80 ? wide : narrow);
+    say(scr, menu_text(scr.columns()));
     const Got g = ask(scr, "> ", &choice);
     if (g == Got::kEnd || (g == Got::kLine && choice == "q")) return 0;
     if (g == Got::kInterrupted) {
@@ -1132,73 +1281,14 @@ int interactive(Station& st) {
       continue;
     }
     std::ostringstream out;
-    if (choice.empty()) {  // the emergency shutdown: an empty line, nothing else
-      do_motion(st, msg::MotionCommandKind::EMERGENCY_STOP,
-                "MOTION STOPPED (emergency stop sent to the platform)", out);
-    } else if (choice == "1") {
-      parameters(st, scr);
-      continue;
-    } else if (choice == "2" || choice == "3") {
-      const Got gp = ask(
-          scr,
-          std::string("file to ") + (choice == "2" ? "load" : "store") + " (Enter: back): ", &line);
-      if (gp == Got::kInterrupted) {
-        cancelled(scr);
-        continue;
-      }
-      if (gp != Got::kLine || line.empty()) continue;
-      if (choice == "2") {
-        do_load(st, line, out);
-      } else {
-        const bool force = file_exists(line) && confirm(scr, line + " exists: replace it?");
-        if (file_exists(line) && !force) {
-          say(scr, "not stored\n");
-          continue;
-        }
-        do_store(st, line, force, out);
-      }
-    } else if (choice == "4") {
-      if (!confirm(scr, "engage the motion base?")) {
-        say(scr, "not engaged: nothing sent\n");
-        continue;
-      }
-      do_motion(st, msg::MotionCommandKind::ENGAGE, "engaging", out);
-    } else if (choice == "5") {
-      do_motion(st, msg::MotionCommandKind::PARK, "parking", out);
-    } else if (choice == "6") {
-      do_motion(st, msg::MotionCommandKind::RESET_FAULT, "reset", out);
-    } else if (choice == "7") {
-      do_flight(st, msg::FlightCommandKind::FREEZE, "flight frozen", out);
-    } else if (choice == "8") {
-      do_flight(st, msg::FlightCommandKind::RESUME, "flight resumed", out);
-    } else if (choice == "9") {
-      const Got gs =
-          ask(scr, "scenario name or file on the flight computer (Enter: back): ", &line);
-      if (gs == Got::kInterrupted) {
-        cancelled(scr);
-        continue;
-      }
-      if (gs != Got::kLine || line.empty()) continue;
-      do_flight(st, msg::FlightCommandKind::SCENARIO,
-                "scenario " + line + " loaded: the cues fade to rest, then it starts", out, line);
-    } else if (choice == "p") {
-      const Got gp = ask(scr, "pilot profile on the supervisor's computer (Enter: back): ", &line);
-      if (gp == Got::kInterrupted) {
-        cancelled(scr);
-        continue;
-      }
-      if (gp != Got::kLine || line.empty()) continue;
-      do_pilot(st, line, out);
-    } else if (choice == "h") {
-      do_history(st, out);
-    } else if (choice == "a") {
-      scr.acknowledge();
-      out << "alarm acknowledged\n";
-    } else if (choice == "m") {
-      out << (scr.toggle_mute() ? "rate-limiting bell muted\n" : "rate-limiting bell on\n");
-    } else {
+    Ctx ctx{st, &scr, false, out};
+    const Command* c = choice.empty()
+                           ? find_command("estop", 0)  // the emergency shutdown: an empty line
+                           : (choice.size() == 1 ? find_command("", choice[0]) : nullptr);
+    if (c == nullptr)
       out << "no such choice " << files::quoted(choice) << " (Enter alone stops the motion)\n";
-    }
+    else if (!menu_entry(ctx, *c))
+      continue;
     say(scr, out.str());
   }
 }
@@ -1216,25 +1306,7 @@ int main(int argc, char** argv) {
       argc, argv, kName, "The instructor station: parameters, sets, motion, emergency stop.",
       [](cli::Args& a) {
         a.flag("--force", "store: replace an existing file");
-        a.positionals(
-            "[SUBCOMMAND ARGS...]",
-            "subcommands (none: the interactive menu):\n"
-            "  status               motion mode, active set, pilot, phase, rate limiting\n"
-            "  list                 every parameter: present value, target, bounds, rate limit\n"
-            "  get NAME             one parameter (any letter case)\n"
-            "  set NAME VALUE       change one parameter (in its file unit; checked first)\n"
-            "  load FILE.yaml       make a complete set the target\n"
-            "  store FILE.yaml      write the complete target set to a file, with who, when\n"
-            "                       and its base set (--force replaces an existing file)\n"
-            "  history              the supervisor's latest changes: when, what, who\n"
-            "  pilot NAME           another pilot's profile (set and schedule) from the\n"
-            "                       supervisor computer's configs/pilots/\n"
-            "  engage | park | estop | reset    motion commands, straight to the platform\n"
-            "                       (reset clears a fault or a latched emergency stop)\n"
-            "  freeze | resume      freeze the flight (the cues fade to rest) or resume it\n"
-            "  scenario NAME|FILE   fly another scenario (a name in the flight computer's\n"
-            "                       configs/scenarios/, or a file there), after a fade to rest\n"
-            "exit codes: 0 done, 1 refused or failed, 2 bad usage, 3 not confirmed, 4 cancelled");
+        a.positionals("[SUBCOMMAND ARGS...]", subcommand_help());
       },
       run);
 }
