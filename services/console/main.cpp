@@ -742,7 +742,8 @@ int do_store(Station& st, const std::string& path, bool force, std::ostream& out
         since.clear();
       else
         since.push_back("  " + files::escaped(c.what(), 200) + " by " +
-                        files::escaped(c.source(), 64) + " at " + clock_text(c.wall_time_ns()));
+                        files::escaped(c.who(), 64) + " (says " + files::escaped(c.source(), 64) +
+                        ") at " + clock_text(c.wall_time_ns()));
     }
     f.notes.insert(f.notes.end(), since.begin(), since.end());
   }

@@ -199,7 +199,10 @@ void FlightNode::carry_out(const msg::FlightCommand& c) {
       return answer(c.id(), false,
                     "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
   }
-  std::printf("%s: %s (from %s)\n", kName, what.c_str(), files::quoted(c.source(), 64).c_str());
+  // The sender by its authenticated identity (--security), and what it says it is.
+  std::printf("%s: %s (from %s, says %s)\n", kName, what.c_str(),
+              files::quoted(part_.sender_of(commands_in_.info()), 48).c_str(),
+              files::quoted(c.source(), 64).c_str());
   std::fflush(stdout);
   if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
 }

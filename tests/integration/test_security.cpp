@@ -140,7 +140,8 @@ TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing)
   Child& platform = s.start_ready("platform", {});
   s.start_ready("actuators", {});
   s.start_ready("washout", {"--params", washout_config("AW4G")});
-  s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat", "--wait-subscribers", "1"});
+  Child& flight = s.start(
+      "flight", {"--scenario", s.periodic_scenario(), "--repeat", "--wait-subscribers", "1"});
   Child& rec = s.start("record", {"--out", s.dir() + "/rec", "--duration", "12"});
 
   const CommandResult engage = run_command(console(s, pki, "engage"));
@@ -149,6 +150,11 @@ TEST(Security, TheSuiteRunsEndToEndAndAParticipantWithoutCredentialsGetsNothing)
       << "logs in " << s.dir();
   const CommandResult set = run_command(console(s, pki, "set sway_roll.W3 60"));
   EXPECT_EQ(set.exit_code, 0) << set.output;
+  // The flight model names the instructor by its authenticated identity too.
+  EXPECT_EQ(run_command(console(s, pki, "resume")).exit_code, 0);
+  EXPECT_TRUE(flight.wait_for("resumed (from 'instructor', says 'motioncue-console ",
+                              std::chrono::seconds(5)))
+      << flight.output();
 
   // The intruder attacks for as long as the recording runs.
   while (rec.running()) {

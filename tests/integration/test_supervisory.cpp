@@ -327,7 +327,11 @@ TEST(Console, TheHistoryNamesWhoChangedWhatAndStoredSetsSayWhereTheyCameFrom) {
   const std::string text = read_text(f);
   EXPECT_NE(text.find("# stored by "), std::string::npos) << text;
   EXPECT_NE(text.find("# base set AW4G, modified since"), std::string::npos) << text;
-  EXPECT_NE(text.find("sway_roll.W3 50 -> 450"), std::string::npos) << text;
+  // Each change with who made it by the supervisor's record (the authenticated identity: here
+  // none) and what the sender said it was.
+  EXPECT_NE(text.find("sway_roll.W3 50 -> 450 (-) by unauthenticated (says motioncue-console "),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("heave_yaw.W3 "), std::string::npos) << text;
   const CommandResult again = run_command(console(59, "store " + f));
   EXPECT_EQ(again.exit_code, 1) << again.output;
