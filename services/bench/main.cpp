@@ -123,7 +123,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
       part, bus::topic::kPlatformState, part.stream_profile(), [&](const msg::PlatformState& x) {
         const std::int64_t now = bus::monotonic_ns();
-        mode = x.mode();
+        mode = static_cast<int>(x.mode());
         if (!measuring) return;
         std::lock_guard<std::mutex> lk(m_lat);
         note_latencies(x, latency_us);
@@ -138,7 +138,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   }
   // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
-  while (mode != 2 && bus::monotonic_ns() < give_up)
+  while (mode != static_cast<int>(msg::PlatformMode::ENGAGED) && bus::monotonic_ns() < give_up)
     bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
   measuring = true;
 

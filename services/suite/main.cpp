@@ -163,11 +163,14 @@ void SuiteNode::fly() {
 void SuiteNode::settle() {
   if (!parked_) park();
   const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
+  const auto at_rest = [this] {
+    const auto m = static_cast<platform::Mode>(rec_.stats().mode);
+    return m == platform::Mode::kParked || m == platform::Mode::kFault;
+  };
   do {
     rec_.wait(std::chrono::milliseconds(50));
     rec_.poll();
-  } while (rec_.stats().mode != 0 && rec_.stats().mode != 4 && bus::monotonic_ns() < give_up &&
-           !bus::stop_requested());
+  } while (!at_rest() && bus::monotonic_ns() < give_up && !bus::stop_requested());
   progress();
   for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) (*it)->stop();
   rec_.poll();

@@ -78,12 +78,12 @@ class PlatformWatch {
   void note(const msg::PlatformState& s) {
     std::lock_guard<std::mutex> lk(m_);
     ++states_;
-    mode_ = s.mode();
+    mode_ = static_cast<int>(s.mode());
     received_ = s.commands_received();
     faults_ = s.faults();
     clips_ = s.setpoint_clips();
     fault_ = service::text_of(s.fault());
-    if (s.mode() != 2) ++left_engaged_;
+    if (s.mode() != msg::PlatformMode::ENGAGED) ++left_engaged_;
     // The longest run of servo ticks between two commands the platform took, as the platform
     // measures it (500 Hz commands: 2 is the rule): since its previous state, and since it
     // started (which no state lost on the way here can hide).

@@ -57,7 +57,7 @@ class Spoofer {
     st_.last_motion_command_id(c.id());
     st_.last_motion_command_accepted(true);
     st_.emergency_stop(true);
-    st_.mode(static_cast<std::uint8_t>(
+    st_.mode(static_cast<msg::PlatformMode>(
         c.kind() == msg::MotionCommandKind::ENGAGE ? Mode::kEngaging : Mode::kSettling));
     write_locked();
     ++answered_;
@@ -66,7 +66,7 @@ class Spoofer {
     while (!stop_) {
       {
         std::lock_guard<std::mutex> lk(m_);
-        st_.mode(static_cast<std::uint8_t>(Mode::kEngaged));
+        st_.mode(static_cast<msg::PlatformMode>(Mode::kEngaged));
         st_.emergency_stop(false);
         write_locked();
       }

@@ -87,8 +87,9 @@ void start_chain(Suite& s, const std::string& params = "AW4G") {
 void fly_recorded(Suite& s, Instructor& ins, const std::vector<std::string>& flight_extra = {}) {
   start_chain(s);
   Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec", "--idle", "1.5"});
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 2; },
-                             std::chrono::seconds(30)))
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::ENGAGED; },
+      std::chrono::seconds(30)))
       << "the platform did not engage";
   std::vector<std::string> args{"--scenario", s.short_scenario(), "--wait-subscribers", "2"};
   args.insert(args.end(), flight_extra.begin(), flight_extra.end());
@@ -175,7 +176,7 @@ TEST(Suite, TheDistributedChainComputesWhatTheOfflineRunnerComputes) {
 void expect_settled_without_a_step(Instructor& ins) {
   ASSERT_TRUE(ins.wait_state(
       [](const msg::PlatformState& x) {
-        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+        return x.mode() == msg::PlatformMode::FAULT && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
       },
       std::chrono::seconds(60)));
   const auto& h = ins.history();
@@ -191,7 +192,9 @@ void expect_settled_without_a_step(Instructor& ins) {
   }
 }
 
-const auto kEngaged = [](const msg::PlatformState& s) { return s.mode() == 2; };
+const auto kEngaged = [](const msg::PlatformState& s) {
+  return s.mode() == msg::PlatformMode::ENGAGED;
+};
 
 // Kill -9 one stage mid-scenario: the platform settles on its own without a step and nothing
 // non-finite reaches it; restart the stage and the suite resumes.
@@ -206,13 +209,16 @@ void kill_and_restart(int domain, const std::string& victim) {
 
   msg::PlatformState st;
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 200; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 200;
+      },
       std::chrono::seconds(30), &st))
       << "the suite never ran";
   (victim == "washout" ? washout : actuators)->kill9();
 
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
-                             std::chrono::seconds(5), &st))
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::FAULT; },
+      std::chrono::seconds(5), &st))
       << "the platform did not notice";
   EXPECT_EQ(service::text_of(st.fault()), "actuator commands stopped");
   ASSERT_NO_FATAL_FAILURE(expect_settled_without_a_step(ins));
@@ -223,13 +229,15 @@ void kill_and_restart(int domain, const std::string& victim) {
   else
     s.start_ready("actuators", {});
   ins.command(msg::MotionCommandKind::RESET_FAULT);
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
-                             std::chrono::seconds(10)));
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::PARKED; },
+      std::chrono::seconds(10)));
   ins.command(msg::MotionCommandKind::ENGAGE);
   const unsigned long long before = st.commands_received();
   ASSERT_TRUE(ins.wait_state(
       [before](const msg::PlatformState& x) {
-        return (x.mode() == 2 && x.commands_received() > before + 500) || x.faults() > 1;
+        return (x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > before + 500) ||
+               x.faults() > 1;
       },
       std::chrono::seconds(60), &st))
       << "the suite did not resume";
@@ -283,8 +291,9 @@ TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
     }
   });
   msg::PlatformState st;
-  const bool faulted = ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
-                                      std::chrono::seconds(15), &st);
+  const bool faulted = ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::FAULT; },
+      std::chrono::seconds(15), &st);
   done = true;
   flight.join();
   ASSERT_TRUE(faulted) << "the platform stayed engaged after a non-finite aircraft sample";
@@ -292,7 +301,8 @@ TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
   // Engaged and following up to the bad sample; nothing non-finite was ever written.
   std::uint64_t received_engaged = 0;
   for (const auto& h : ins.history()) {
-    if (h.mode() == 2) received_engaged = std::max(received_engaged, h.commands_received());
+    if (h.mode() == msg::PlatformMode::ENGAGED)
+      received_engaged = std::max(received_engaged, h.commands_received());
     for (std::size_t a = 0; a < 6; ++a) ASSERT_TRUE(std::isfinite(h.setpoint()[a]));
     EXPECT_EQ(h.setpoint_clips(), 0u);
   }
@@ -300,7 +310,7 @@ TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
   // It settles on its own.
   ASSERT_TRUE(ins.wait_state(
       [](const msg::PlatformState& x) {
-        return x.mode() == 4 && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
+        return x.mode() == msg::PlatformMode::FAULT && std::abs(x.setpoint()[0] - 0.727) < 1e-9;
       },
       std::chrono::seconds(60)));
 }
@@ -316,15 +326,18 @@ TEST(Suite, AStalledPlatformFaultsWithoutCatchingUp) {
   s.start_ready("washout", {"--params", washout_config("AW4G")});
   s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 500;
+      },
       std::chrono::seconds(40)))
       << "the chain never ran";
   ::kill(platform.pid(), SIGSTOP);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ::kill(platform.pid(), SIGCONT);
   msg::PlatformState st;
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
-                             std::chrono::seconds(5), &st))
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::FAULT; },
+      std::chrono::seconds(5), &st))
       << "the platform did not notice its own stall";
   EXPECT_EQ(service::text_of(st.fault()), "servo loop stalled");
   ASSERT_NO_FATAL_FAILURE(expect_settled_without_a_step(ins));
@@ -345,7 +358,7 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
       << "no answer";
   EXPECT_FALSE(st.last_motion_command_accepted());
   EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "unknown motion command kind 99");
-  EXPECT_EQ(st.mode(), 0);  // nothing happened
+  EXPECT_EQ(st.mode(), msg::PlatformMode::PARKED);  // nothing happened
   EXPECT_TRUE(platform.wait_for(
       "motion command 1 from unauthenticated (says test): refused: unknown motion "
       "command kind 99",
@@ -377,13 +390,16 @@ TEST(Suite, ARestartedFlightModelIsFollowedAtOnce) {
   Child* flight = &s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
   msg::PlatformState st;
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.command_sample_time_s() > 4; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.command_sample_time_s() > 4;
+      },
       std::chrono::seconds(40), &st))
       << "the suite never ran long enough";
   flight->kill9();
   const double t_old = st.command_sample_time_s();
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
-                             std::chrono::seconds(5), &st));
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::FAULT; },
+      std::chrono::seconds(5), &st));
   restarted = true;
   flight = &s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"}, "_again");
   // Followed from its start: poses and commands of times the old stream had long passed.
@@ -394,17 +410,18 @@ TEST(Suite, ARestartedFlightModelIsFollowedAtOnce) {
   EXPECT_LT(earliest_command.load(), 1.0) << "the actuators did not follow";
 
   // Reset once the base has settled (refused while it still settles), then engage.
-  for (int k = 0; k < 30 && st.mode() != 0; ++k) {
+  for (int k = 0; k < 30 && st.mode() != msg::PlatformMode::PARKED; ++k) {
     ins.command(msg::MotionCommandKind::RESET_FAULT);
-    ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
-                   std::chrono::seconds(1), &st);
+    ins.wait_state(
+        [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::PARKED; },
+        std::chrono::seconds(1), &st);
   }
-  ASSERT_EQ(st.mode(), 0);
+  ASSERT_EQ(st.mode(), msg::PlatformMode::PARKED);
   ins.command(msg::MotionCommandKind::ENGAGE);
   const unsigned long long before = st.commands_received();
   EXPECT_TRUE(ins.wait_state(
       [&](const msg::PlatformState& x) {
-        return x.mode() == 2 && x.commands_received() > before + 500;
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > before + 500;
       },
       std::chrono::seconds(30), &st))
       << "the base did not follow the restarted flight";
@@ -428,7 +445,9 @@ TEST(Suite, OnePoseFromTheFarFutureDoesNotWedgeTheActuators) {
       foreign, bus::topic::kPlatformPose, foreign.stream_profile());
   msg::PlatformState st;
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 500;
+      },
       std::chrono::seconds(40), &st));
   msg::PlatformPose p;
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -441,10 +460,10 @@ TEST(Suite, OnePoseFromTheFarFutureDoesNotWedgeTheActuators) {
   const unsigned long long before = st.commands_received();
   ASSERT_TRUE(ins.wait_state(
       [&](const msg::PlatformState& x) {
-        return x.commands_received() > before + 1000 || x.mode() != 2;
+        return x.commands_received() > before + 1000 || x.mode() != msg::PlatformMode::ENGAGED;
       },
       std::chrono::seconds(20), &st));
-  EXPECT_EQ(st.mode(), 2) << "faulted: " << service::text_of(st.fault());
+  EXPECT_EQ(st.mode(), msg::PlatformMode::ENGAGED) << "faulted: " << service::text_of(st.fault());
   EXPECT_GT(st.commands_received(), before + 1000) << "the actuators wedged";
 }
 
@@ -459,7 +478,9 @@ TEST(Suite, ASecondWriterOfActuatorCommandsIsNotFollowed) {
   s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
   msg::PlatformState st;
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 500; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 500;
+      },
       std::chrono::seconds(40), &st));
   const platform::Geometry g = config::load_geometry(kGeometry);
   bus::Participant foreign(test_participant(54, "second-writer"));
@@ -481,7 +502,7 @@ TEST(Suite, ASecondWriterOfActuatorCommandsIsNotFollowed) {
     followed_foreign += x.command_seq() >= 1'000'000'000ull;
   EXPECT_EQ(followed_foreign, 0u) << "the base took the second writer's commands";
   EXPECT_GT(st.foreign_commands(), 500u);
-  EXPECT_EQ(st.mode(), 2) << service::text_of(st.fault());
+  EXPECT_EQ(st.mode(), msg::PlatformMode::ENGAGED) << service::text_of(st.fault());
   EXPECT_EQ(st.faults(), 0u);
 }
 
@@ -526,8 +547,10 @@ TEST(Suite, TheFollowedWritersRepeatsAndJumpsAreRefused) {
     return false;
   };
   ASSERT_TRUE(send_until(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 300; }, 30,
-      0))
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 300;
+      },
+      30, 0))
       << "the base did not engage on the stand-in's commands";
   const std::size_t from = ins.history().size();
   send_until([](const msg::PlatformState&) { return false; }, 0.8, 2);  // 400 of each
@@ -535,7 +558,7 @@ TEST(Suite, TheFollowedWritersRepeatsAndJumpsAreRefused) {
   ASSERT_TRUE(
       send_until([](const msg::PlatformState& x) { return x.lost_commands() >= 10; }, 5, 0));
   const msg::PlatformState st = ins.history().back();
-  EXPECT_EQ(st.mode(), 2) << service::text_of(st.fault());
+  EXPECT_EQ(st.mode(), msg::PlatformMode::ENGAGED) << service::text_of(st.fault());
   EXPECT_EQ(st.faults(), 0u);
   EXPECT_GT(st.out_of_sequence_commands(), 600u);  // of 800, on a best-effort stream
   EXPECT_GE(st.lost_commands(), 10u);
@@ -552,8 +575,9 @@ TEST(Suite, TheFollowedWritersRepeatsAndJumpsAreRefused) {
   jump[2] += 0.05;
   send(++seq, t += 0.002, jump);
   msg::PlatformState fault;
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 4; },
-                             std::chrono::seconds(5), &fault));
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::FAULT; },
+      std::chrono::seconds(5), &fault));
   EXPECT_EQ(service::text_of(fault.fault()), "actuator command jumps faster than the base moves");
   EXPECT_EQ(fault.jump_commands(), 1u);
 }
@@ -568,7 +592,9 @@ TEST(Suite, ProcessesKilledLeaveNothingInDevShm) {
   s.start("flight", {"--scenario", s.periodic_scenario(), "--repeat"});
   Child& rec = s.start_ready("record", {"--out", s.dir() + "/rec"});
   ASSERT_TRUE(ins.wait_state(
-      [](const msg::PlatformState& x) { return x.mode() == 2 && x.commands_received() > 200; },
+      [](const msg::PlatformState& x) {
+        return x.mode() == msg::PlatformMode::ENGAGED && x.commands_received() > 200;
+      },
       std::chrono::seconds(40)));
   rec.kill9();
   s.stop_all();
@@ -631,15 +657,16 @@ TEST(Suite, TheLocalStopInputStopsTheBaseAndKeepsItStopped) {
   ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.local_stop(); },
                              std::chrono::seconds(5), &st))
       << platform.output();
-  EXPECT_EQ(st.mode(), 3) << "pressed: settling to park";
+  EXPECT_EQ(st.mode(), msg::PlatformMode::SETTLING) << "pressed: settling to park";
   ins.command(msg::MotionCommandKind::ENGAGE);
   ASSERT_TRUE(
       ins.wait_state([](const msg::PlatformState& x) { return x.last_motion_command_id() == 1; },
                      std::chrono::seconds(10), &st));
   EXPECT_FALSE(st.last_motion_command_accepted());
   EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "the local stop input is active");
-  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.mode() == 0; },
-                             std::chrono::seconds(20)))
+  ASSERT_TRUE(ins.wait_state(
+      [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::PARKED; },
+      std::chrono::seconds(20)))
       << "the base did not settle to park";
 
   std::ofstream(button) << "0\n";
@@ -651,7 +678,7 @@ TEST(Suite, TheLocalStopInputStopsTheBaseAndKeepsItStopped) {
   ::unlink(button.c_str());  // the wire cut: fails safe
   ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.local_stop(); },
                              std::chrono::seconds(5), &st));
-  EXPECT_EQ(st.mode(), 3);
+  EXPECT_EQ(st.mode(), msg::PlatformMode::SETTLING);
   EXPECT_TRUE(platform.wait_for("local stop input unreadable: stopping (fails safe)",
                                 std::chrono::seconds(5)))
       << platform.output();

@@ -540,7 +540,7 @@ class CueWatch {
         state_(part_, bus::topic::kPlatformState, part_.stream_profile(),
                [this](const msg::PlatformState& ps) {
                  std::lock_guard<std::mutex> lk(m_);
-                 (ps.mode() == 2 ? engaged_states_ : other_states_)++;
+                 (ps.mode() == msg::PlatformMode::ENGAGED ? engaged_states_ : other_states_)++;
                }) {}
 
   static bool at_rest(const msg::AircraftMotion& m) {  // level, unaccelerated, not rotating

@@ -76,8 +76,16 @@ platform::BaseCommand base_command_of(const msg::ActuatorCommand& c) {
   return {c.length(), c.header().sample_time_s(), c.fault(), c.header().epoch()};
 }
 
+// The wire's modes are the base's, number for number.
+static_assert(
+    static_cast<int>(msg::PlatformMode::PARKED) == static_cast<int>(platform::Mode::kParked) &&
+    static_cast<int>(msg::PlatformMode::ENGAGING) == static_cast<int>(platform::Mode::kEngaging) &&
+    static_cast<int>(msg::PlatformMode::ENGAGED) == static_cast<int>(platform::Mode::kEngaged) &&
+    static_cast<int>(msg::PlatformMode::SETTLING) == static_cast<int>(platform::Mode::kSettling) &&
+    static_cast<int>(msg::PlatformMode::FAULT) == static_cast<int>(platform::Mode::kFault));
+
 void fill_state(msg::PlatformState& s, const platform::BaseStatus& b, const platform::Pose& pose) {
-  s.mode(static_cast<uint8_t>(b.mode));
+  s.mode(static_cast<msg::PlatformMode>(b.mode));
   s.setpoint(b.setpoint);
   s.measured(b.feedback.length);
   put(s.position(), pose.S);

@@ -158,7 +158,7 @@ std::size_t Recorder::poll() {
     r.state_csv.value(static_cast<double>(s.setpoint_clips()));
     r.state_csv.value(static_cast<double>(s.brake_overrides()));
     r.state_csv.end_row();
-    stats_.mode = s.mode();
+    stats_.mode = static_cast<int>(s.mode());
     for (std::size_t i = 0; i < 3; ++i) {
       stats_.achieved[i] = s.position()[i];
       stats_.achieved[3 + i] = s.attitude()[i];
