@@ -697,7 +697,7 @@ int do_load(Station& st, const std::string& path, std::ostream& out) {
   msg::ParamRequest r;
   r.kind(msg::ParamRequestKind::SET_ALL);
   r.set_name(f.configuration);
-  r.cost_order(std::string(washout::cost_order_name(f.params.cost_order)));
+  r.cost_order(service::wire_cost_order(f.params.cost_order));
   service::fill_params(r.params(), f.params);
   for (auto& p : r.params())  // file units, exactly what the set file's values give in SI
     p.value(config::file_value(p.value(), spec_of(p.name())->to_si));

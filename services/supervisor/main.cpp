@@ -208,7 +208,7 @@ void SupervisorNode::publish_targets() {
   targets_.header().stamp_ns(bus::monotonic_ns());
   targets_.revision(sup_.revision());
   targets_.set_name(sup_.target().name);
-  targets_.cost_order(std::string(washout::cost_order_name(sup_.target().params.cost_order)));
+  targets_.cost_order(service::wire_cost_order(sup_.target().params.cost_order));
   service::fill_params(targets_.params(), sup_.target().params);
   targets_out_.write(targets_);
   std::printf("%s: target %s, revision %llu (%s)\n", kName, sup_.target().name.c_str(),

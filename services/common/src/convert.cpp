@@ -117,12 +117,42 @@ bool plain_name(const std::string& what, const std::string& name, std::string* w
   return false;
 }
 
-bool params_from(const std::vector<msg::Param>& in, const std::string& cost_order,
+msg::CostOrder wire_cost_order(washout::CostOrder order) {
+  switch (order) {
+    case washout::CostOrder::kTwo:
+      return msg::CostOrder::COST_TWO;
+    case washout::CostOrder::kFour:
+      return msg::CostOrder::COST_FOUR;
+    case washout::CostOrder::kSix:
+      return msg::CostOrder::COST_SIX;
+    case washout::CostOrder::kPiecewiseLinear:
+      break;
+  }
+  return msg::CostOrder::COST_PIECEWISE_LINEAR;
+}
+
+std::optional<washout::CostOrder> cost_order_of(msg::CostOrder order) {
+  switch (order) {
+    case msg::CostOrder::COST_TWO:
+      return washout::CostOrder::kTwo;
+    case msg::CostOrder::COST_FOUR:
+      return washout::CostOrder::kFour;
+    case msg::CostOrder::COST_SIX:
+      return washout::CostOrder::kSix;
+    case msg::CostOrder::COST_PIECEWISE_LINEAR:
+      return washout::CostOrder::kPiecewiseLinear;
+  }
+  return std::nullopt;
+}
+
+bool params_from(const std::vector<msg::Param>& in, msg::CostOrder cost_order,
                  washout::WashoutParams& out, std::string* why) {
   const auto& schema = washout::ParamSchema::instance();
-  const auto order = washout::parse_cost_order(cost_order);
+  const auto order = cost_order_of(cost_order);
   if (!order) {
-    if (why) *why = "cost order " + files::quoted(cost_order) + " is not 2, 4, 6 or PL";
+    if (why)
+      *why = "cost order " + std::to_string(static_cast<int>(cost_order)) +
+             " is not one of the IDL's (2, 4, 6 or PL)";
     return false;
   }
   washout::WashoutParams p;

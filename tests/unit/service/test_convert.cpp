@@ -77,5 +77,21 @@ TEST(Text, EveryMotionBaseReasonFitsThePlatformState) {
   }
 }
 
+// The cost order on the wire: each of the washout's there and back; a number the IDL does not
+// name (a foreign writer) is refused with a reason, and nothing is written.
+TEST(Convert, TheCostOrderGoesOnTheWireAndBackAndAnUnknownOneIsRefused) {
+  for (const auto o : {washout::CostOrder::kTwo, washout::CostOrder::kFour,
+                       washout::CostOrder::kSix, washout::CostOrder::kPiecewiseLinear})
+    EXPECT_EQ(cost_order_of(wire_cost_order(o)), o);
+  const auto foreign = static_cast<msg::CostOrder>(9);
+  EXPECT_FALSE(cost_order_of(foreign).has_value());
+  washout::WashoutParams p;
+  p.cost_order = washout::CostOrder::kSix;
+  std::string why;
+  EXPECT_FALSE(params_from({}, foreign, p, &why));
+  EXPECT_EQ(why, "cost order 9 is not one of the IDL's (2, 4, 6 or PL)");
+  EXPECT_EQ(p.cost_order, washout::CostOrder::kSix) << "nothing written";
+}
+
 }  // namespace
 }  // namespace motioncue::service

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -57,7 +58,12 @@ void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p);
 // 1 to 64 printable ASCII characters. Otherwise false, and `why` quotes it in part.
 bool plain_name(const std::string& what, const std::string& name, std::string* why);
 
-bool params_from(const std::vector<msg::Param>& in, const std::string& cost_order,
+bool params_from(const std::vector<msg::Param>& in, msg::CostOrder cost_order,
                  washout::WashoutParams& out, std::string* why);
+
+// The cost order on the wire and back. nullopt for a number the IDL does not name (a foreign
+// writer, a newer IDL).
+msg::CostOrder wire_cost_order(washout::CostOrder order);
+std::optional<washout::CostOrder> cost_order_of(msg::CostOrder order);
 
 }  // namespace motioncue::service
