@@ -2,6 +2,7 @@
 
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "motioncue/dds/runtime.hpp"
 #include "motioncue/files/quote.hpp"
@@ -117,31 +118,22 @@ bool plain_name(const std::string& what, const std::string& name, std::string* w
   return false;
 }
 
+// The one table of the cost orders, the washout's and the wire's.
+constexpr std::pair<washout::CostOrder, msg::CostOrder> kCostOrders[] = {
+    {washout::CostOrder::kTwo, msg::CostOrder::COST_TWO},
+    {washout::CostOrder::kFour, msg::CostOrder::COST_FOUR},
+    {washout::CostOrder::kSix, msg::CostOrder::COST_SIX},
+    {washout::CostOrder::kPiecewiseLinear, msg::CostOrder::COST_PIECEWISE_LINEAR}};
+
 msg::CostOrder wire_cost_order(washout::CostOrder order) {
-  switch (order) {
-    case washout::CostOrder::kTwo:
-      return msg::CostOrder::COST_TWO;
-    case washout::CostOrder::kFour:
-      return msg::CostOrder::COST_FOUR;
-    case washout::CostOrder::kSix:
-      return msg::CostOrder::COST_SIX;
-    case washout::CostOrder::kPiecewiseLinear:
-      break;
-  }
-  return msg::CostOrder::COST_PIECEWISE_LINEAR;
+  for (const auto& [w, m] : kCostOrders)
+    if (w == order) return m;
+  return msg::CostOrder::COST_PIECEWISE_LINEAR;  // not reached: every washout order is listed
 }
 
 std::optional<washout::CostOrder> cost_order_of(msg::CostOrder order) {
-  switch (order) {
-    case msg::CostOrder::COST_TWO:
-      return washout::CostOrder::kTwo;
-    case msg::CostOrder::COST_FOUR:
-      return washout::CostOrder::kFour;
-    case msg::CostOrder::COST_SIX:
-      return washout::CostOrder::kSix;
-    case msg::CostOrder::COST_PIECEWISE_LINEAR:
-      return washout::CostOrder::kPiecewiseLinear;
-  }
+  for (const auto& [w, m] : kCostOrders)
+    if (m == order) return w;
   return std::nullopt;
 }
 
