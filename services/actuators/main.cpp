@@ -55,7 +55,7 @@ int run(cli::Args& args) {
       kName, {{"platform poses (motioncue-washout)", "washout", [&] { return pose_in.matched(); }},
               {"actuator-command readers (motioncue-platform)", "platform",
                [&] { return cmd_out.matched(); }}});
-  bus::wait_for_stop();
+  runtime::wait_for_stop();
   pose_in.stop();
 
   std::printf(

@@ -122,7 +122,7 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   std::atomic<int> mode{0};
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
       part, bus::topic::kPlatformState, part.stream_profile(), [&](const msg::PlatformState& x) {
-        const std::int64_t now = bus::monotonic_ns();
+        const std::int64_t now = runtime::monotonic_ns();
         mode = static_cast<int>(x.mode());
         if (!measuring) return;
         std::lock_guard<std::mutex> lk(m_lat);
@@ -132,14 +132,14 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
                                 static_cast<double>(now - x.header().origin_stamp_ns()) / 1e3);
       });
   realtime.raise_new_threads();  // the participant's threads, not this one
-  const std::int64_t give_up = bus::monotonic_ns() + 20'000'000'000;
+  const std::int64_t give_up = runtime::monotonic_ns() + 20'000'000'000;
   while (out.matched() < 1 || state.matched() < 1) {
-    if (bus::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
-    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+    if (runtime::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
+    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
   }
   // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
-  while (mode != static_cast<int>(msg::PlatformMode::ENGAGED) && bus::monotonic_ns() < give_up)
-    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+  while (mode != static_cast<int>(msg::PlatformMode::ENGAGED) && runtime::monotonic_ns() < give_up)
+    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
   measuring = true;
 
   // Load: CPU hogs at normal priority for the measurement, stopped with it.
@@ -155,12 +155,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
   for (auto& p : procs) use0.push_back(proc_use(p->pid()));
   msg::AircraftMotion m;
   m.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
-  std::int64_t deadline = bus::monotonic_ns();
+  std::int64_t deadline = runtime::monotonic_ns();
   const std::int64_t t_start = deadline;
-  for (std::size_t k = 0; k < n && !bus::stop_requested(); ++k) {
-    bus::sleep_until_ns(deadline);
+  for (std::size_t k = 0; k < n && !runtime::stop_requested(); ++k) {
+    runtime::sleep_until_ns(deadline);
     const auto& s = track.samples[k % track.samples.size()];
-    const std::int64_t now = bus::monotonic_ns();
+    const std::int64_t now = runtime::monotonic_ns();
     m.header().seq(k + 1);
     m.header().sample_time_s(static_cast<double>(k) / rate);
     m.header().origin_stamp_ns(now);
@@ -172,8 +172,8 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     out.write(m);
     deadline += period;
   }
-  const double wall = static_cast<double>(bus::monotonic_ns() - t_start) / 1e9;
-  bus::sleep_until_ns(bus::monotonic_ns() + 50'000'000);
+  const double wall = static_cast<double>(runtime::monotonic_ns() - t_start) / 1e9;
+  runtime::sleep_until_ns(runtime::monotonic_ns() + 50'000'000);
   state.stop();  // no more notes: the maps are this thread's now
 
   std::vector<double> v, rt;

@@ -211,7 +211,7 @@ class Station {
     std::lock_guard<std::mutex> lk(m_);
     lost(targets_), lost(status_), lost(supervisor_), lost(platform_), lost(phase_);
     view_.platform_gone = platform_.follower.following() &&
-                          platform_.follower.silent(bus::monotonic_ns()) &&
+                          platform_.follower.silent(runtime::monotonic_ns()) &&
                           !platform_.reader.writer_matched(platform_.follower.followed());
     view_.unseen.clear();
     for (const auto& [who, matched] :
@@ -330,7 +330,7 @@ class Station {
     std::lock_guard<std::mutex> lk(m_);
     const bool trusted = !part_.secure() || part_.sender_of(info) == f.role;
     if (follow::believed(f.follower.offer(bus::writer_of(info), counter_of(sample),
-                                          bus::monotonic_ns(), trusted)))
+                                          runtime::monotonic_ns(), trusted)))
       store();
     for (const follow::Event& e : f.follower.take_events()) writer_alarm(f, e, info);
   }
@@ -405,7 +405,7 @@ class Station {
         std::lock_guard<std::mutex> lk(m_);
         since = std::max(since, f.followed_since());
       }
-      return settled() && bus::monotonic_ns() - since >= kObserveNs;
+      return settled() && runtime::monotonic_ns() - since >= kObserveNs;
     };
     bool finished = false;
     do {
@@ -437,7 +437,7 @@ class Station {
   template <class T, class PST>
   std::string contested(const Followed<T, PST>& state) {
     std::lock_guard<std::mutex> lk(m_);
-    return state.follower.contested(bus::monotonic_ns())
+    return state.follower.contested(runtime::monotonic_ns())
                ? "another writer writes its state beside " +
                      follow::writer_text(state.follower.followed()) + " (" + state.second + ")"
                : std::string();
@@ -454,7 +454,7 @@ class Station {
       poll();
       {
         std::lock_guard<std::mutex> lk(m_);
-        const std::int64_t now = bus::monotonic_ns();
+        const std::int64_t now = runtime::monotonic_ns();
         if (!f.silent(now) && w.matched_participant(follow::participant_of(f.followed()))) {
           *to = f.followed();
           return true;

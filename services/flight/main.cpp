@@ -130,11 +130,11 @@ FlightNode::FlightNode(cli::Args& args, Config cfg)
 }
 
 void FlightNode::wait_for_subscribers(long count) {
-  const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
-  while (motion_out_.matched() < count && !bus::stop_requested()) {
-    if (bus::monotonic_ns() > give_up)
+  const std::int64_t give_up = runtime::monotonic_ns() + 30'000'000'000;
+  while (motion_out_.matched() < count && !runtime::stop_requested()) {
+    if (runtime::monotonic_ns() > give_up)
       throw std::runtime_error("subscribers did not appear within 30 s");
-    bus::sleep_until_ns(bus::monotonic_ns() + 10'000'000);
+    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
   }
   std::printf("%s: %s, %zu samples at %.6g Hz\n", kName, player_.name().c_str(), player_.samples(),
               rate_);
@@ -142,14 +142,14 @@ void FlightNode::wait_for_subscribers(long count) {
 }
 
 void FlightNode::run() {
-  deadline_ = bus::monotonic_ns();
-  while (!bus::stop_requested() && player_.flying()) {
-    bus::sleep_until_ns(deadline_);
+  deadline_ = runtime::monotonic_ns();
+  while (!runtime::stop_requested() && player_.flying()) {
+    runtime::sleep_until_ns(deadline_);
     bool due = take_commands();
     due |= take_loaded();
     due |= start_next();
     const offline::FlightPlayer::Sample s = player_.step();
-    const std::int64_t now = bus::monotonic_ns();
+    const std::int64_t now = runtime::monotonic_ns();
     if (now > deadline_ + period_ns_ / 2) ++late_;
     longest_late_ns_ = std::max(longest_late_ns_, now - deadline_);
     // Held up (a write waited on a reader that died): go on from now rather than in a burst.
@@ -241,7 +241,7 @@ void FlightNode::publish_motion(const offline::FlightPlayer::Sample& s, std::int
   m_.airspeed_mps(s.info->airspeed);
   m_.altitude_m(s.info->altitude);
   motion_out_.write(m_);
-  longest_write_ns_ = std::max(longest_write_ns_, bus::monotonic_ns() - now);
+  longest_write_ns_ = std::max(longest_write_ns_, runtime::monotonic_ns() - now);
 }
 
 // On a flag's change, an answer, a change in what it cannot see, and twice a second.
@@ -260,9 +260,9 @@ void FlightNode::publish_phase(const offline::FlightPlayer::Sample& s, std::int6
   phase_.scenario_left_s(s.left_s);
   if (unseen != was_unseen_) phase_.unseen(seen_->peers(unseen));
   was_unseen_ = unseen;
-  const std::int64_t before = bus::monotonic_ns();
+  const std::int64_t before = runtime::monotonic_ns();
   phase_out_.write(phase_);
-  longest_write_ns_ = std::max(longest_write_ns_, bus::monotonic_ns() - before);
+  longest_write_ns_ = std::max(longest_write_ns_, runtime::monotonic_ns() - before);
   first_ = false;
 }
 

@@ -219,7 +219,7 @@ PlatformNode::~PlatformNode() {
 
 void PlatformNode::on_actuator_command(const msg::ActuatorCommand& c,
                                        const eprosima::fastdds::dds::SampleInfo& info) {
-  const std::int64_t now = bus::monotonic_ns();
+  const std::int64_t now = runtime::monotonic_ns();
   {
     std::lock_guard<std::mutex> lk(arbiter_m_);
     const auto verdict = arbiter_.offer(bus::writer_of(info), c.header().seq(), now);
@@ -264,8 +264,8 @@ void PlatformNode::log_lines() {
 }
 
 void PlatformNode::run() {
-  deadline_ = last_now_ = bus::monotonic_ns();
-  while (!bus::stop_requested()) {
+  deadline_ = last_now_ = runtime::monotonic_ns();
+  while (!runtime::stop_requested()) {
     const std::int64_t now = wait_for_tick();
     servo_.begin_tick();
     const bool stopped_locally = apply_local_stop();  // 0
@@ -281,8 +281,8 @@ void PlatformNode::run() {
 // On absolute deadlines; a tick overrun by more than a period re-anchors them, counted.
 std::int64_t PlatformNode::wait_for_tick() {
   deadline_ += period_ns_;
-  bus::sleep_until_ns(deadline_);
-  const std::int64_t now = bus::monotonic_ns();
+  runtime::sleep_until_ns(deadline_);
+  const std::int64_t now = runtime::monotonic_ns();
   if (now > deadline_ + period_ns_) {
     ++overruns_;
     deadline_ = now;
@@ -366,7 +366,7 @@ void PlatformNode::publish_state(const platform::BaseStatus& bs) {
   st_.header().seq(++seq_);
   st_.header().sample_time_s(st_.command_sample_time_s());
   st_.header().origin_stamp_ns(in_.cmd.header().origin_stamp_ns());
-  st_.header().stamp_ns(bus::monotonic_ns());
+  st_.header().stamp_ns(runtime::monotonic_ns());
   state_out_.write(st_);
   st_.taken_count(0);
   servo_.clear_gap();

@@ -19,11 +19,11 @@ int run(cli::Args& args) {
   bus::Participant part(service::participant_options(args, kName));
   service::Recorder rec(part, args.get("--out"));
   service::announce_ready(kName);
-  const std::int64_t start = bus::monotonic_ns();
+  const std::int64_t start = runtime::monotonic_ns();
   std::int64_t last = 0;
-  while (!bus::stop_requested()) {
+  while (!runtime::stop_requested()) {
     rec.wait(std::chrono::milliseconds(50));
-    const std::int64_t now = bus::monotonic_ns();
+    const std::int64_t now = runtime::monotonic_ns();
     if (rec.poll() > 0) last = now;
     if (duration > 0 && now - start > static_cast<std::int64_t>(duration * 1e9)) break;
     if (idle > 0 && last != 0 && now - last > static_cast<std::int64_t>(idle * 1e9)) break;

@@ -114,8 +114,8 @@ void SuiteNode::start_chain() {
   start("washout", {"--params", args_.get("--params"), "--geometry", args_.get("--geometry")});
   // "Ready" means a service's entities exist, not that discovery has matched them: the
   // recording starts complete once every stage's stream is matched here.
-  const std::int64_t match_by = bus::monotonic_ns() + 20'000'000'000;
-  while (!rec_.chain_matched() && bus::monotonic_ns() < match_by && !bus::stop_requested())
+  const std::int64_t match_by = runtime::monotonic_ns() + 20'000'000'000;
+  while (!rec_.chain_matched() && runtime::monotonic_ns() < match_by && !runtime::stop_requested())
     rec_.wait(std::chrono::milliseconds(10));
   if (!rec_.chain_matched())
     std::printf("%s: the recorder did not match every stage within 20 s\n", kName);
@@ -147,13 +147,13 @@ void SuiteNode::park() {
 // (FlightPhase.scenario_left_s) says when: it stands still while the flight is frozen, and
 // starts again with another scenario the instructor chose.
 void SuiteNode::fly() {
-  std::int64_t next_line = bus::monotonic_ns();
-  while (flight_->running() && !bus::stop_requested()) {
+  std::int64_t next_line = runtime::monotonic_ns();
+  while (flight_->running() && !runtime::stop_requested()) {
     rec_.wait(std::chrono::milliseconds(50));
     rec_.poll();
     const service::RecorderStats& now = rec_.stats();
     if (!parked_ && now.scenario_left >= 0 && now.scenario_left <= 1.5 && !now.frozen) park();
-    if (bus::monotonic_ns() >= next_line) {
+    if (runtime::monotonic_ns() >= next_line) {
       progress();
       next_line += 1'000'000'000;
     }
@@ -162,7 +162,7 @@ void SuiteNode::fly() {
 
 void SuiteNode::settle() {
   if (!parked_) park();
-  const std::int64_t give_up = bus::monotonic_ns() + 30'000'000'000;
+  const std::int64_t give_up = runtime::monotonic_ns() + 30'000'000'000;
   const auto at_rest = [this] {
     const auto m = static_cast<platform::Mode>(rec_.stats().mode);
     return m == platform::Mode::kParked || m == platform::Mode::kFault;
@@ -170,7 +170,7 @@ void SuiteNode::settle() {
   do {
     rec_.wait(std::chrono::milliseconds(50));
     rec_.poll();
-  } while (!at_rest() && bus::monotonic_ns() < give_up && !bus::stop_requested());
+  } while (!at_rest() && runtime::monotonic_ns() < give_up && !runtime::stop_requested());
   progress();
   for (auto it = procs_.rbegin(); it != procs_.rend(); ++it) (*it)->stop();
   rec_.poll();

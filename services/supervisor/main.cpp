@@ -117,12 +117,12 @@ SupervisorNode::SupervisorNode(cli::Args& args, const Config& cfg)
 }
 
 void SupervisorNode::run() {
-  while (!bus::stop_requested()) {
+  while (!runtime::stop_requested()) {
     bool changed = take_requests();
     changed |= take_phases();
-    const std::int64_t now = bus::monotonic_ns();
+    const std::int64_t now = runtime::monotonic_ns();
     if (changed || now >= next_status_) publish_status(now);
-    bus::sleep_until_ns(now + 20'000'000);
+    runtime::sleep_until_ns(now + 20'000'000);
   }
 }
 
@@ -205,7 +205,7 @@ bool SupervisorNode::take_phases() {
 
 void SupervisorNode::publish_targets() {
   targets_.header().seq(targets_.header().seq() + 1);
-  targets_.header().stamp_ns(bus::monotonic_ns());
+  targets_.header().stamp_ns(runtime::monotonic_ns());
   targets_.revision(sup_.revision());
   targets_.set_name(sup_.target().name);
   targets_.cost_order(service::wire_cost_order(sup_.target().params.cost_order));

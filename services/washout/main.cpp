@@ -104,7 +104,8 @@ class TargetsIntake {
   bool offer(const msg::ParamTargets& t, const follow::WriterId& writer,
              const std::string& sender) {
     const bool trusted = !part_.secure() || sender == "supervisor";
-    const follow::Verdict v = from_.offer(writer, t.header().seq(), bus::monotonic_ns(), trusted);
+    const follow::Verdict v =
+        from_.offer(writer, t.header().seq(), runtime::monotonic_ns(), trusted);
     const std::string who =
         files::quoted(sender, 48) + " (writer " + follow::writer_text(writer) + ")";
     if (v == follow::Verdict::kSwitched)
@@ -285,7 +286,7 @@ void WashoutNode::on_sample(const msg::AircraftMotion& a) {
 }
 
 void WashoutNode::run() {
-  while (!bus::stop_requested()) {
+  while (!runtime::stop_requested()) {
     const bool due = take_targets();
     say_resets();
     publish_status(due);
@@ -315,7 +316,7 @@ void WashoutNode::say_resets() {
 // On a new target, when rate limiting starts or ends, when what it cannot see changes, and
 // every 0.5 s, samples or not. No DDS write is made under a lock.
 void WashoutNode::publish_status(bool due) {
-  const std::int64_t now = bus::monotonic_ns();
+  const std::int64_t now = runtime::monotonic_ns();
   const bool limiting = !limited_.empty();
   const std::uint32_t unseen = seen_->missing();
   if (!(due || limiting != was_limiting_ || unseen != was_unseen_ || now >= next_status_ns_))

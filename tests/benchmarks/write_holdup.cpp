@@ -60,14 +60,14 @@ Result run(MotionWriter& w, const MotionReader& r, bool ask, double seconds) {
     sp.sched_priority = kWriterPriority;
     pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);  // permitted: main() checked
     msg::AircraftMotion sample;
-    std::int64_t next = bus::monotonic_ns();
+    std::int64_t next = runtime::monotonic_ns();
     const std::int64_t end = next + static_cast<std::int64_t>(seconds * 1e9);
     while (next < end) {
       next += 2'000'000;
-      bus::sleep_until_ns(next);
-      const std::int64_t t0 = bus::monotonic_ns();
+      runtime::sleep_until_ns(next);
+      const std::int64_t t0 = runtime::monotonic_ns();
       w.write(sample);
-      const std::int64_t d = bus::monotonic_ns() - t0;
+      const std::int64_t d = runtime::monotonic_ns() - t0;
       res.longest_ns = std::max(res.longest_ns, d);
       ++res.writes;
       if (d > 1'000'000) ++res.over_1ms;

@@ -78,12 +78,12 @@ class MachineStallWatch {
         ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp) != 0)
       return;
     constexpr std::int64_t kPeriod = 2'000'000;
-    std::int64_t due = bus::monotonic_ns();  // CLOCK_MONOTONIC, as the sleep below
+    std::int64_t due = runtime::monotonic_ns();  // CLOCK_MONOTONIC, as the sleep below
     while (!stop_) {
       due += kPeriod;
       const timespec at{static_cast<time_t>(due / 1'000'000'000), due % 1'000'000'000};
       ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr);
-      const std::int64_t now = bus::monotonic_ns(), late = now - due;
+      const std::int64_t now = runtime::monotonic_ns(), late = now - due;
       std::int64_t seen = longest_ns_.load();
       while (late > seen && !longest_ns_.compare_exchange_weak(seen, late)) {
       }

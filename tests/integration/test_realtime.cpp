@@ -87,7 +87,7 @@ class PlatformWatch {
     // The longest run of servo ticks between two commands the platform took, as the platform
     // measures it (500 Hz commands: 2 is the rule): since its previous state, and since it
     // started (which no state lost on the way here can hide).
-    gaps_.emplace_back(bus::monotonic_ns(), s.command_gap_ticks());
+    gaps_.emplace_back(runtime::monotonic_ns(), s.command_gap_ticks());
     max_gap_ticks_ = std::max<unsigned long long>(max_gap_ticks_, s.command_gap_ticks());
     gap_max_total_ = s.command_gap_max_ticks();
   }
@@ -248,14 +248,14 @@ TEST(RealTime, ReadersKilledAtRandomMomentsNeverHoldTheChainUp) {
     std::mt19937 rng(42);
     std::vector<std::int64_t> starts, kills;
     for (int round = 0; round < 8; ++round) {
-      starts.push_back(bus::monotonic_ns());
+      starts.push_back(runtime::monotonic_ns());
       Child& r = s.start("record", {"--out", s.dir() + "/rec" + std::to_string(round)});
       if (!r.wait_for("motioncue-record: ready", std::chrono::seconds(20))) {
         ADD_FAILURE() << r.output();
         return true;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(300 + rng() % 1000));
-      kills.push_back(bus::monotonic_ns());
+      kills.push_back(runtime::monotonic_ns());
       r.kill9();
       // Past the dead reader's lease (2 s) before the next one joins: each kill judged alone.
       std::this_thread::sleep_for(std::chrono::milliseconds(2600));

@@ -278,16 +278,16 @@ TEST(Suite, ANonFiniteAircraftSampleSettlesThePlatformWithItsReason) {
   std::thread flight([&] {
     msg::AircraftMotion m;
     m.specific_force({0, 0, -9.80665});
-    std::int64_t next = bus::monotonic_ns();
+    std::int64_t next = runtime::monotonic_ns();
     for (unsigned long long k = 1; k <= 5000 && !done; ++k) {
       m.header().seq(k);
       m.header().sample_time_s(static_cast<double>(k - 1) / 500);
       m.specific_force()[1] = k == 500 ? std::nan("") : 0.0;
-      m.header().origin_stamp_ns(bus::monotonic_ns());
+      m.header().origin_stamp_ns(runtime::monotonic_ns());
       m.header().stamp_ns(m.header().origin_stamp_ns());
       out.write(m);
       next += 2'000'000;
-      bus::sleep_until_ns(next);
+      runtime::sleep_until_ns(next);
     }
   });
   msg::PlatformState st;

@@ -4,8 +4,8 @@
 #include <map>
 #include <utility>
 
-#include "motioncue/dds/runtime.hpp"
 #include "motioncue/files/quote.hpp"
+#include "motioncue/runtime/runtime.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::service {
@@ -14,7 +14,7 @@ void derive_header(msg::Header& h, const msg::Header& from, unsigned long long s
   h.seq(seq);
   h.sample_time_s(from.sample_time_s());
   h.origin_stamp_ns(from.origin_stamp_ns());
-  h.stamp_ns(bus::monotonic_ns());
+  h.stamp_ns(runtime::monotonic_ns());
   h.epoch(from.epoch());
 }
 

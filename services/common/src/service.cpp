@@ -203,7 +203,7 @@ int service_main(int argc, char** argv, const std::string& name, const std::stri
       return 0;
     }
     apply_cpu_affinity(args, name);
-    bus::install_shutdown_handlers();
+    runtime::install_shutdown_handlers();
     if (args.get("--transport") == "shm") reclaim_shm(name);  // what killed processes left
     const int rc = run(args);
     if (args.get("--transport") == "shm") reclaim_shm(name);  // what this run's peers left

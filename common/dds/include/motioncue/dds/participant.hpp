@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "motioncue/dds/runtime.hpp"
 #include "motioncue/dds/stream_watch.hpp"
 #include "motioncue/follow/single_writer.hpp"
+#include "motioncue/runtime/runtime.hpp"
 
 namespace motioncue::bus {
 
@@ -343,7 +343,7 @@ class Reader {
                  eprosima::fastdds::dds::SampleInfo& info) {
     while (r->take_next_sample(&out, &info) == ReturnCode_t::RETCODE_OK)
       if (info.valid_data) {
-        watch_.sample(monotonic_ns());
+        watch_.sample(runtime::monotonic_ns());
         return true;
       }
     return false;
@@ -375,11 +375,11 @@ class Reader {
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
       writers.update(s.last_publication_handle, s.current_count_change);
-      matched_at_ns.store(monotonic_ns(), std::memory_order_release);
+      matched_at_ns.store(runtime::monotonic_ns(), std::memory_order_release);
       matched.store(s.current_count, std::memory_order_release);
     }
     void on_data_available(eprosima::fastdds::dds::DataReader* dr) override {
-      arrival_ns.store(monotonic_ns(), std::memory_order_release);
+      arrival_ns.store(runtime::monotonic_ns(), std::memory_order_release);
       arrivals.fetch_add(1, std::memory_order_release);
       if (!reader.on_sample_) return;
       std::lock_guard<std::mutex> lk(m);

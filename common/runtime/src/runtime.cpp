@@ -1,10 +1,10 @@
-#include "motioncue/dds/runtime.hpp"
+#include "motioncue/runtime/runtime.hpp"
 
 #include <cerrno>
 #include <csignal>
 #include <ctime>
 
-namespace motioncue::bus {
+namespace motioncue::runtime {
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -46,4 +46,4 @@ void request_stop() {
   g_stop.store(true);
 }
 
-}  // namespace motioncue::bus
+}  // namespace motioncue::runtime

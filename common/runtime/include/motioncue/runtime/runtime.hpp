@@ -1,11 +1,11 @@
 // Process runtime for the services: monotonic time, absolute-deadline sleeping, shutdown on
-// SIGINT/SIGTERM.
+// SIGINT/SIGTERM. No DDS: the bus, the services and their tools share it.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 
-namespace motioncue::bus {
+namespace motioncue::runtime {
 
 std::int64_t monotonic_ns();
 // Sleeps until the CLOCK_MONOTONIC instant t_ns (no drift: deadlines are absolute).
@@ -18,4 +18,4 @@ bool stop_requested();
 void wait_for_stop();
 void request_stop();
 
-}  // namespace motioncue::bus
+}  // namespace motioncue::runtime
