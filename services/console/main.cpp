@@ -50,12 +50,12 @@
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/washout_yaml.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/follow/single_writer.hpp"
 #include "motioncue/platform/motion_base.hpp"
 #include "motioncue/service/console_text.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 using namespace motioncue;
@@ -349,7 +349,7 @@ class Station {
                     const eprosima::fastdds::dds::SampleInfo& info) {
     const std::string w =
         follow::writer_text(e.writer) +
-        (part_.secure() ? " (" + files::quoted(part_.sender_of(info), 48) + ")" : std::string());
+        (part_.secure() ? " (" + text::quoted(part_.sender_of(info), 48) + ")" : std::string());
     const std::string what = f.what;
     switch (e.kind) {
       case follow::Event::kSecondWriter:
@@ -431,7 +431,7 @@ class Station {
           reason, 3,
           "the " + who + " accepted it, but in 5 s " + not_shown(view()) + " (not carried out)");
     last_ack_ms_ = std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
-    return finish(reason, answer->accepted ? 0 : 1, files::escaped(answer->reason, 200));
+    return finish(reason, answer->accepted ? 0 : 1, text::escaped(answer->reason, 200));
   }
   // Who writes the state beside the followed writer, if anyone does.
   template <class T, class PST>
@@ -627,7 +627,7 @@ std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock
     items.push_back({"WASHOUT REFUSED " + v.status.rejected_reason(), "WASHOUT REFUSED", 2});
   // Every text here came off the wire: no control character reaches the terminal.
   for (service::BarItem& item : items)
-    item.full = files::escaped(item.full, 400), item.brief = files::escaped(item.brief, 120);
+    item.full = text::escaped(item.full, 400), item.brief = text::escaped(item.brief, 120);
   return items;
 }
 
@@ -647,7 +647,7 @@ std::string answer_prefix(int rc) {
 int do_set(Station& st, const std::string& typed, const std::string& text, std::ostream& out) {
   const service::NameMatch match = service::match_param(typed);
   if (!match.spec) {
-    out << "refused: unknown parameter " << files::quoted(typed);
+    out << "refused: unknown parameter " << text::quoted(typed);
     if (!match.suggestions.empty()) {
       out << "; did you mean";
       for (const auto& n : match.suggestions) out << " " << n;
@@ -741,9 +741,9 @@ int do_store(Station& st, const std::string& path, bool force, std::ostream& out
       if (c.what().rfind("set ", 0) == 0)
         since.clear();
       else
-        since.push_back("  " + files::escaped(c.what(), 200) + " by " +
-                        files::escaped(c.who(), 64) + " (says " + files::escaped(c.source(), 64) +
-                        ") at " + clock_text(c.wall_time_ns()));
+        since.push_back("  " + text::escaped(c.what(), 200) + " by " + text::escaped(c.who(), 64) +
+                        " (says " + text::escaped(c.source(), 64) + ") at " +
+                        clock_text(c.wall_time_ns()));
     }
     f.notes.insert(f.notes.end(), since.begin(), since.end());
   }
@@ -811,9 +811,9 @@ int do_history(Station& st, std::ostream& out) {
   const View v = st.view();
   if (v.supervisor.history().empty()) out << "no change since the supervisor started\n";
   for (const auto& c : v.supervisor.history())
-    out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  "
-        << files::escaped(c.what(), 200) << "  by " << files::escaped(c.who(), 64) << " (says "
-        << files::escaped(c.source(), 64) << ")\n";
+    out << clock_text(c.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  " << text::escaped(c.what(), 200)
+        << "  by " << text::escaped(c.who(), 64) << " (says " << text::escaped(c.source(), 64)
+        << ")\n";
   // What the washout took, from whom: a writer other than the supervisor's shows here.
   if (!v.have_status) {
     out << "the washout's target sets: no washout status\n";
@@ -823,9 +823,9 @@ int do_history(Station& st, std::ostream& out) {
   for (const auto& e : v.status.targets_log())
     out << clock_text(e.wall_time_ns(), "%Y-%m-%d %H:%M:%S") << "  "
         << (e.taken() ? "took" : "REFUSED") << " revision " << e.revision() << " (set "
-        << files::escaped(e.set_name(), 64) << ") from " << files::escaped(e.from(), 64)
-        << " (writer " << files::escaped(e.writer(), 64) << ")"
-        << (e.taken() ? "" : ": " + files::escaped(e.why(), 200)) << "\n";
+        << text::escaped(e.set_name(), 64) << ") from " << text::escaped(e.from(), 64)
+        << " (writer " << text::escaped(e.writer(), 64) << ")"
+        << (e.taken() ? "" : ": " + text::escaped(e.why(), 200)) << "\n";
   return 0;
 }
 
@@ -1005,7 +1005,7 @@ void parameters(Station& st, Screen& scr) {
     }
     const service::NameMatch m = service::match_param(name);
     if (!m.spec) {
-      std::string text = "unknown parameter " + files::quoted(name);
+      std::string text = "unknown parameter " + text::quoted(name);
       if (!m.suggestions.empty()) {
         text += "; did you mean:";
         for (const auto& n : m.suggestions) text += " " + n;
@@ -1061,7 +1061,7 @@ int do_list(Station& st, const std::string* name, std::ostream& out) {
   if (name != nullptr) {
     const service::NameMatch m = service::match_param(*name);
     if (!m.spec) {
-      out << "unknown parameter " << files::quoted(*name) << "\n";
+      out << "unknown parameter " << text::quoted(*name) << "\n";
       return 1;
     }
     one = m.spec;
@@ -1237,7 +1237,7 @@ int subcommand(Station& st, const cli::Args& args) {
   const std::vector<std::string>& w = args.rest();
   const Command* c = find_command(w[0], 0);
   if (c == nullptr)
-    throw cli::UsageError("unknown subcommand " + files::quoted(w[0]) + " (see --help)");
+    throw cli::UsageError("unknown subcommand " + text::quoted(w[0]) + " (see --help)");
   if (w.size() != arg_count(*c) + 1)
     throw cli::UsageError(w[0] + " takes " + std::to_string(arg_count(*c)) + " argument(s)");
   Ctx ctx{st, nullptr, args.has("--force"), std::cout};
@@ -1287,7 +1287,7 @@ int interactive(Station& st) {
                            ? find_command("estop", 0)  // the emergency shutdown: an empty line
                            : (choice.size() == 1 ? find_command("", choice[0]) : nullptr);
     if (c == nullptr)
-      out << "no such choice " << files::quoted(choice) << " (Enter alone stops the motion)\n";
+      out << "no such choice " << text::quoted(choice) << " (Enter alone stops the motion)\n";
     else if (!menu_entry(ctx, *c))
       continue;
     say(scr, out.str());

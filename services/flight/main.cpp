@@ -13,11 +13,11 @@
 
 #include "AircraftMotionPubSubTypes.h"
 #include "motioncue/config/scenario_yaml.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/flight_player.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/text/quote.hpp"
 
 using namespace motioncue;
 
@@ -169,7 +169,7 @@ bool FlightNode::take_commands() {
 void FlightNode::answer(unsigned long long id, bool ok, const std::string& why) {
   phase_.last_command_id(id);
   phase_.last_command_accepted(ok);
-  phase_.last_command_reason(files::escaped(why, kReasonBytes));  // bounded on the wire too
+  phase_.last_command_reason(text::escaped(why, kReasonBytes));  // bounded on the wire too
   if (!ok)
     std::printf("%s: command %llu refused: %s\n", kName, id, phase_.last_command_reason().c_str());
 }
@@ -193,7 +193,7 @@ void FlightNode::carry_out(const msg::FlightCommand& c) {
         return config::load_flight_scenario(path, r);
       });
       loading_id_ = c.id();
-      what = "loading scenario " + files::quoted(c.scenario(), 80);
+      what = "loading scenario " + text::quoted(c.scenario(), 80);
       break;
     default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
       return answer(c.id(), false,
@@ -201,8 +201,8 @@ void FlightNode::carry_out(const msg::FlightCommand& c) {
   }
   // The sender by its authenticated identity (--security), and what it says it is.
   std::printf("%s: %s (from %s, says %s)\n", kName, what.c_str(),
-              files::quoted(part_.sender_of(commands_in_.info()), 48).c_str(),
-              files::quoted(c.source(), 64).c_str());
+              text::quoted(part_.sender_of(commands_in_.info()), 48).c_str(),
+              text::quoted(c.source(), 64).c_str());
   std::fflush(stdout);
   if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
 }

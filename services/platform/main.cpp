@@ -32,12 +32,12 @@
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/stages/platform_servo.hpp"
+#include "motioncue/text/quote.hpp"
 
 using namespace motioncue;
 
@@ -236,7 +236,7 @@ void PlatformNode::on_motion_command(const msg::MotionCommand& c,
   Motion m{c, {}, {}, {}};
   std::snprintf(m.sender.data(), m.sender.size(), "%s", part_.sender_of(info).c_str());
   std::snprintf(m.source.data(), m.source.size(), "%s",
-                files::escaped(c.source(), 32).c_str());  // off the servo loop
+                text::escaped(c.source(), 32).c_str());  // off the servo loop
   m.writer = bus::writer_of(info);
   motion_box_.put(m);
 }

@@ -14,10 +14,10 @@
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "motioncue/config/supervisor_yaml.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/supervisor/supervisor.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 using namespace motioncue;
@@ -133,7 +133,7 @@ supervisor::Result SupervisorNode::select_pilot(const std::string& name,
   std::string why;
   if (!service::plain_name("pilot", name, &why) || name.find('/') != std::string::npos ||
       name[0] == '.')
-    return {false, why.empty() ? "pilot " + files::quoted(name) + " is not a profile name" : why};
+    return {false, why.empty() ? "pilot " + text::quoted(name) + " is not a profile name" : why};
   try {
     const config::PilotProfile prof =
         config::load_pilot(service::config_dir() + "/pilots/" + name + ".yaml");

@@ -26,13 +26,13 @@
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/follow/single_writer.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/stages/washout_stage.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 using namespace motioncue;
@@ -107,7 +107,7 @@ class TargetsIntake {
     const follow::Verdict v =
         from_.offer(writer, t.header().seq(), runtime::monotonic_ns(), trusted);
     const std::string who =
-        files::quoted(sender, 48) + " (writer " + follow::writer_text(writer) + ")";
+        text::quoted(sender, 48) + " (writer " + follow::writer_text(writer) + ")";
     if (v == follow::Verdict::kSwitched)
       std::printf("%s: the targets' writer before left: following %s\n", kName, who.c_str());
     if (!follow::believed(v)) {
@@ -160,11 +160,11 @@ class TargetsIntake {
                        std::chrono::system_clock::now().time_since_epoch())
                        .count());
     e.revision(t.revision());
-    e.set_name(files::escaped(t.set_name(), 64));
-    e.from(files::escaped(sender, 64));
+    e.set_name(text::escaped(t.set_name(), 64));
+    e.from(text::escaped(sender, 64));
     e.writer(follow::writer_text(writer));
     e.taken(taken);
-    e.why(files::escaped(why, 200));
+    e.why(text::escaped(why, 200));
     log_.push_back(std::move(e));
     if (log_.size() > kLogLength) log_.pop_front();
   }

@@ -2,9 +2,9 @@
 
 #include <cstdio>
 
-#include "motioncue/files/quote.hpp"
 #include "motioncue/files/read_file.hpp"
 #include "motioncue/files/yaml_duplicates.hpp"
+#include "motioncue/text/quote.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -46,7 +46,7 @@ bool Args::parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a.rfind("--", 0) != 0 || !rest_.empty()) {
-      if (pos_metavar_.empty()) throw UsageError("unexpected argument " + files::quoted(a));
+      if (pos_metavar_.empty()) throw UsageError("unexpected argument " + text::quoted(a));
       rest_.push_back(a);
       continue;
     }
@@ -58,7 +58,7 @@ bool Args::parse(int argc, char** argv) {
       inline_value = true;
     }
     const auto it = opts_.find(a);
-    if (it == opts_.end()) throw UsageError("unknown option " + files::quoted(a) + " (see --help)");
+    if (it == opts_.end()) throw UsageError("unknown option " + text::quoted(a) + " (see --help)");
     if (it->second.is_flag) {
       if (inline_value) throw UsageError(a + " takes no value");
       values_[a] = "1";
@@ -96,7 +96,7 @@ void Args::apply_config_file(const std::string& path) {
   }
   if (!root.IsMap()) throw FileError(path + ":1: the file must be a YAML mapping");
   if (const auto d = files::find_duplicate_key(root))
-    throw FileError(path + ":" + std::to_string(d->line) + ": " + files::quoted(d->key) +
+    throw FileError(path + ":" + std::to_string(d->line) + ": " + text::quoted(d->key) +
                     ": duplicate key (first on line " + std::to_string(d->first_line) + ")");
   for (auto it = root.begin(); it != root.end(); ++it) {
     // A key is echoed only as a name it could be: an unknown one, quoted in part (a file that
@@ -105,7 +105,7 @@ void Args::apply_config_file(const std::string& path) {
     const std::string at = path + ":" + std::to_string(it->first.Mark().line + 1) + ": ";
     const auto o = opts_.find("--" + key);
     if (o == opts_.end() || key == "help" || key == "version" || key == "config")
-      throw FileError(at + files::quoted(key) + ": unknown key");
+      throw FileError(at + text::quoted(key) + ": unknown key");
     if (!it->second.IsScalar()) throw FileError(at + key + ": must be a single value");
     if (values_.count(o->first)) continue;  // the command line wins
     const std::string v = it->second.Scalar();
@@ -148,7 +148,7 @@ double Args::get_double(const std::string& name) const {
   errno = 0;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
-    fail(name, files::quoted(s) + " is not a finite number");
+    fail(name, text::quoted(s) + " is not a finite number");
   return v;
 }
 
@@ -158,7 +158,7 @@ long Args::get_int(const std::string& name, long lo, long hi) const {
   errno = 0;
   const long v = std::strtol(s.c_str(), &end, 10);
   if (s.empty() || *end != '\0' || errno != 0 || v < lo || v > hi)
-    fail(name, files::quoted(s) + " is not a whole number in [" + std::to_string(lo) + ", " +
+    fail(name, text::quoted(s) + " is not a whole number in [" + std::to_string(lo) + ", " +
                    std::to_string(hi) + "]");
   return v;
 }

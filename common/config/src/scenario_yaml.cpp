@@ -7,7 +7,7 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 
 namespace motioncue::config {
 
@@ -107,7 +107,7 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
     m.kind = doc.text(root, "manoeuvre", "manoeuvre");
     if (m.kind != "turn-entries" && m.kind != "pushover-pullup")
       doc.fail(root["manoeuvre"], "manoeuvre",
-               files::quoted(m.kind) + " is not turn-entries or pushover-pullup");
+               text::quoted(m.kind) + " is not turn-entries or pushover-pullup");
     m.airspeed = number(doc, root, "airspeed_mps", m.airspeed);
     m.bank = number(doc, root, "bank_deg", m.bank / kDegToRad) * kDegToRad;
     m.roll_rate = number(doc, root, "roll_rate_dps", m.roll_rate / kDegToRad) * kDegToRad;
@@ -145,7 +145,7 @@ FlightScenario load_flight_scenario(const std::string& path, double rate) {
         std::abs(1.0 / t.dt - rate) > 1e-9 * rate ? offline::resample(t, rate) : t);
   } else {
     doc.fail(root["type"], "type",
-             files::quoted(type) + " is not builtin, manoeuvre, approach, touch-and-go or csv");
+             text::quoted(type) + " is not builtin, manoeuvre, approach, touch-and-go or csv");
   }
   return out;
 }

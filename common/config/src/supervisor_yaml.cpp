@@ -1,7 +1,7 @@
 #include "motioncue/config/supervisor_yaml.hpp"
 
 #include "motioncue/config/yaml_util.hpp"
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 
 namespace motioncue::config {
 
@@ -19,15 +19,15 @@ supervisor::Schedule load_schedule(const std::string& path, double loop_dt) {
   const YAML::Node sets = doc.map(root, "sets", "sets");
   for (auto it = sets.begin(); it != sets.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (!files::plain_name(key, YamlDoc::kMaxName))
-      doc.fail(it->first, "sets", files::quoted(key) + " is not a set name");
+    if (!text::plain_name(key, YamlDoc::kMaxName))
+      doc.fail(it->first, "sets", text::quoted(key) + " is not a set name");
     if (!it->second.IsScalar()) doc.fail(it->second, "sets." + key, "must be a file name");
     const ParamSetFile f = load_param_set(relative_to(path, it->second.Scalar()), loop_dt);
     s.sets[key] = {f.configuration, f.params};
   }
   s.default_set = doc.name(root, "default", "default");
   if (!s.sets.count(s.default_set))
-    doc.fail(root["default"], "default", files::quoted(s.default_set) + " is not in sets");
+    doc.fail(root["default"], "default", text::quoted(s.default_set) + " is not in sets");
   const YAML::Node rules = root["rules"];
   if (!rules || !rules.IsSequence()) doc.fail(root, "rules", "must be a list of rules");
   for (std::size_t i = 0; i < rules.size(); ++i) {
@@ -40,7 +40,7 @@ supervisor::Schedule load_schedule(const std::string& path, double loop_dt) {
     rule.phase = doc.text(r, "phase", f + ".phase");
     rule.set = doc.name(r, "set", f + ".set");
     if (!s.sets.count(rule.set))
-      doc.fail(r["set"], f + ".set", files::quoted(rule.set) + " is not in sets");
+      doc.fail(r["set"], f + ".set", text::quoted(rule.set) + " is not in sets");
     for (const char* flag : {"on_ground", "touchdown"}) {
       if (!r[flag]) continue;
       const std::string v = doc.text(r, flag, f + "." + flag);

@@ -10,7 +10,7 @@
 #include <set>
 
 #include "motioncue/config/yaml_util.hpp"
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::config {
@@ -37,7 +37,7 @@ ParamSetFile parse_param_set(const std::string& text, const std::string& source,
   const std::string order = doc.text(root, "cost_order", "cost_order");
   const auto parsed_order = washout::parse_cost_order(order);
   if (!parsed_order)
-    doc.fail(root["cost_order"], "cost_order", files::quoted(order) + " is not 2, 4, 6 or PL");
+    doc.fail(root["cost_order"], "cost_order", text::quoted(order) + " is not 2, 4, 6 or PL");
   out.params.cost_order = *parsed_order;
 
   std::map<std::string, YAML::Node> sections;

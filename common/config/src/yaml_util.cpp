@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 
 namespace motioncue::config {
 
@@ -64,9 +64,9 @@ double YamlDoc::number(const YAML::Node& parent, const std::string& key,
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    fail(n, field, files::quoted(n.Scalar()) + " is not a number");
+    fail(n, field, text::quoted(n.Scalar()) + " is not a number");
   }
-  if (!std::isfinite(v)) fail(n, field, files::quoted(n.Scalar()) + " is not a finite number");
+  if (!std::isfinite(v)) fail(n, field, text::quoted(n.Scalar()) + " is not a finite number");
   return v;
 }
 
@@ -81,9 +81,9 @@ std::string YamlDoc::text(const YAML::Node& parent, const std::string& key,
 std::string YamlDoc::name(const YAML::Node& parent, const std::string& key,
                           const std::string& field) const {
   std::string s = text(parent, key, field);
-  if (!files::plain_name(s, kMaxName))
+  if (!text::plain_name(s, kMaxName))
     fail(parent[key], field,
-         files::quoted(s) + " is not a name: 1 to " + std::to_string(kMaxName) +
+         text::quoted(s) + " is not a name: 1 to " + std::to_string(kMaxName) +
              " printable ASCII characters");
   return s;
 }
@@ -93,7 +93,7 @@ void YamlDoc::reject_unknown(const YAML::Node& node, const std::set<std::string>
   for (auto it = node.begin(); it != node.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (!allowed.count(k))
-      fail(it->first, prefix + (files::plain_name(k) ? k : files::quoted(k)), "unknown key");
+      fail(it->first, prefix + (text::plain_name(k) ? k : text::quoted(k)), "unknown key");
   }
 }
 

@@ -2,7 +2,7 @@
 
 #include "fastdds_log.hpp"
 #include "motioncue/dds/credentials.hpp"
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 
 #include <arpa/inet.h>
 #include <sys/stat.h>
@@ -228,7 +228,7 @@ eprosima::fastdds::dds::DomainParticipantQos participant_qos(const ParticipantOp
     for (const auto& prop : props)
       if (prop.name().rfind("dds.sec.", 0) == 0)
         throw std::runtime_error(o.qos_file + ": profile " + profile + " sets " +
-                                 files::quoted(prop.name(), 64) +
+                                 text::quoted(prop.name(), 64) +
                                  ": security properties come from --security alone");
     auto set = [&](const std::string& name, const std::string& value) {
       props.emplace_back(name, value);

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 
 namespace motioncue::offline {
 
@@ -64,7 +64,7 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
         if (i >= fields.size() || fields[i] != kRequired[i])
           fail(source, line_no,
                "header must start with t,fx,fy,fz,p,q,r (column " + std::to_string(i + 1) + " is " +
-                   files::quoted(i < fields.size() ? fields[i] : std::string_view()) + ")");
+                   text::quoted(i < fields.size() ? fields[i] : std::string_view()) + ")");
       for (std::size_t i = 0; i < 7; ++i) columns.push_back(static_cast<int>(i));
       for (std::size_t i = 7; i < fields.size(); ++i) {
         int col = -1;
@@ -72,10 +72,10 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
           if (fields[i] == kOptional[k]) col = kOnGround + k;
         if (col < 0)
           fail(source, line_no,
-               "unknown column " + files::quoted(fields[i]) +
+               "unknown column " + text::quoted(fields[i]) +
                    " (optional columns: on_ground, touchdown, turbulence)");
         for (int c : columns)
-          if (c == col) fail(source, line_no, "column " + files::quoted(fields[i]) + " repeated");
+          if (c == col) fail(source, line_no, "column " + text::quoted(fields[i]) + " repeated");
         columns.push_back(col);
       }
       track.has_flags = columns.size() > 7;
@@ -94,7 +94,7 @@ Track parse_track_csv(std::string_view text, const std::string& source) {
       if (res.ec != std::errc() || res.ptr != f.data() + f.size() || !std::isfinite(v))
         fail(source, line_no,
              "column '" + std::string(i < 7 ? kRequired[i] : kOptional[columns[i] - kOnGround]) +
-                 "': " + files::quoted(f) + " is not a finite number");
+                 "': " + text::quoted(f) + " is not a finite number");
       switch (columns[i]) {
         case kT:
           s.t = v;

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <tuple>
 
-#include "motioncue/files/quote.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::supervisor {
@@ -56,7 +56,7 @@ std::string number(double v) {
 
 Result Supervisor::set_one(const std::string& name, double value, const Origin& from) {
   const auto* spec = washout::ParamSchema::instance().find(name);
-  if (spec == nullptr) return {false, "unknown parameter " + files::quoted(name)};
+  if (spec == nullptr) return {false, "unknown parameter " + text::quoted(name)};
   if (!std::isfinite(value)) return {false, name + ": is not a finite number"};
   washout::WashoutParams candidate = target_.params;
   const double before = spec->get(candidate) / spec->to_si;

@@ -4,8 +4,8 @@
 #include <map>
 #include <utility>
 
-#include "motioncue/files/quote.hpp"
 #include "motioncue/runtime/runtime.hpp"
+#include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::service {
@@ -113,8 +113,8 @@ void fill_params(std::vector<msg::Param>& out, const washout::WashoutParams& p) 
 }
 
 bool plain_name(const std::string& what, const std::string& name, std::string* why) {
-  if (files::plain_name(name, 64)) return true;
-  if (why) *why = what + " " + files::quoted(name) + " is not 1 to 64 printable characters";
+  if (text::plain_name(name, 64)) return true;
+  if (why) *why = what + " " + text::quoted(name) + " is not 1 to 64 printable characters";
   return false;
 }
 
@@ -153,7 +153,7 @@ bool params_from(const std::vector<msg::Param>& in, msg::CostOrder cost_order,
   for (const auto& m : in) {
     const auto* spec = schema.find(m.name());
     if (spec == nullptr) {
-      if (why) *why = "unknown parameter " + files::quoted(m.name());
+      if (why) *why = "unknown parameter " + text::quoted(m.name());
       return false;
     }
     if (seen[m.name()]) {

@@ -19,9 +19,9 @@
 #include <sstream>
 
 #include "motioncue/config/config_error.hpp"
-#include "motioncue/files/quote.hpp"
 #include "motioncue/files/read_file.hpp"
 #include "motioncue/service/shm_reclaim.hpp"
+#include "motioncue/text/quote.hpp"
 
 namespace motioncue::service {
 
@@ -85,7 +85,7 @@ bus::ParticipantOptions participant_options(const cli::Args& args, const std::st
   o.name = name;
   const std::string streams = args.get("--streams");
   if (streams != "best-effort" && streams != "reliable")
-    args.fail("--streams", files::quoted(streams) + " is not best-effort or reliable");
+    args.fail("--streams", text::quoted(streams) + " is not best-effort or reliable");
   o.reliable_streams = streams == "reliable";
   try {
     o.transport = bus::parse_transport(args.get("--transport"));
@@ -222,7 +222,7 @@ std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
   const auto number = [&](const std::string& item, const std::string& digits) {
     if (digits.empty() || digits.size() > 4 ||
         digits.find_first_not_of("0123456789") != std::string::npos)
-      throw std::runtime_error(files::quoted(item) + " is not a CPU number or range N-M");
+      throw std::runtime_error(text::quoted(item) + " is not a CPU number or range N-M");
     const int n = std::stoi(digits);
     if (n >= cpu_count)
       throw std::runtime_error("CPU " + digits + " does not exist (this computer has " +
@@ -238,7 +238,7 @@ std::vector<int> parse_cpu_list(const std::string& text, int cpu_count) {
     const std::size_t dash = item.find('-');
     const int lo = number(item, item.substr(0, dash));
     const int hi = dash == std::string::npos ? lo : number(item, item.substr(dash + 1));
-    if (hi < lo) throw std::runtime_error(files::quoted(item) + " is an empty range");
+    if (hi < lo) throw std::runtime_error(text::quoted(item) + " is an empty range");
     for (int c = lo; c <= hi; ++c) cpus.push_back(c);
     if (comma == std::string::npos) break;
     start = comma + 1;

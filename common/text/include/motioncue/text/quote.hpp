@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-namespace motioncue::files {
+namespace motioncue::text {
 
 // At most `max` bytes of `s`, each byte outside printable ASCII (and the backslash) escaped as
 // \xHH, so that no control character (ESC, BEL, a newline that would start a forged log line)
@@ -48,4 +48,4 @@ inline bool plain_name(std::string_view s, std::size_t max = 64) {
   return true;
 }
 
-}  // namespace motioncue::files
+}  // namespace motioncue::text
