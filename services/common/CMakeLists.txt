@@ -1,4 +1,4 @@
-add_library(motioncue_service STATIC src/service.cpp src/convert.cpp src/recorder.cpp
+add_library(motioncue_service STATIC src/service.cpp src/realtime.cpp src/convert.cpp src/recorder.cpp
                                      src/match_watch.cpp src/console_text.cpp src/shm_reclaim.cpp)
 target_include_directories(motioncue_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_definitions(motioncue_service PRIVATE
