@@ -18,7 +18,7 @@ motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motio
 motioncue_test(test_service SOURCES service/test_convert.cpp service/test_console_text.cpp service/test_child_process.cpp
                service/test_stream_watch.cpp service/test_handoff.cpp
                service/test_match_watch.cpp service/test_cpu_list.cpp service/test_shm_reclaim.cpp
-               LIBS motioncue_service)
+               LIBS motioncue_service motioncue_console_text)
 motioncue_test(test_follow SOURCES follow/test_single_writer.cpp LIBS motioncue_follow)
 motioncue_test(test_credentials SOURCES dds/test_credentials.cpp LIBS motioncue_dds)
 motioncue_test(test_stages SOURCES stages/test_step_guard.cpp stages/test_washout_stage.cpp
