@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry",
                  service::config_dir() + "/platform/default.yaml")
             .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
-            .option("--rate", "HZ", "nominal pose rate (guards dt)", "500");
+            .option("--rate", "HZ", "nominal pose rate (guards dt)", "500")
+            .range("--rate", 10, 10000, "Hz");
       },
       run, [](const cli::Args& a) { load(a); });
 }

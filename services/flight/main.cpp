@@ -54,10 +54,8 @@ struct Config {
   config::FlightScenario scenario;
 };
 Config load(const cli::Args& args) {
-  const double rate = args.get_double("--rate");
-  if (!(rate >= 10 && rate <= 5000)) args.fail("--rate", "must be in [10, 5000] Hz");
+  const double rate = args.get_double("--rate");  // ranged where declared
   const double fade = args.get_double("--freeze-fade");
-  if (!(fade > 0 && fade <= 30)) args.fail("--freeze-fade", "must be in (0, 30] s");
   args.get_int("--wait-subscribers", 0, 64);
   // A file, or a name in configs/scenarios/, as the instructor's SCENARIO command takes it.
   return {rate, fade, config::load_flight_scenario(scenario_path(args.get("--scenario")), rate)};
@@ -305,7 +303,9 @@ int main(int argc, char** argv) {
                   "SCHED_FIFO (its loop above the DDS threads) and locked memory (root or "
                   "RLIMIT_RTPRIO)")
             .option("--freeze-fade", "S",
-                    "how long the cues take to fade to rest on a freeze, and back on resume", "1");
+                    "how long the cues take to fade to rest on a freeze, and back on resume", "1")
+            .range("--rate", 10, 5000, "Hz")
+            .range("--freeze-fade", 0, 30, "s", /*lo_open=*/true);
       },
       run, [](const cli::Args& a) { load(a); });
 }

@@ -41,6 +41,8 @@ int run(int argc, char** argv) {
             "the motion base too, as deployed: the platform's servo over the simulated base, "
             "engaged before the track; adds its measured lengths m1..m6 and its mode")
       .option("--base-rate", "HZ", "the base's servo rate (the platform's --rate)", "1000")
+      .range("--rate", 1, 100000, "Hz")
+      .range("--base-rate", 100, 10000, "Hz")
       .flag("--workspace", "print the single-axis reach of --geometry and exit")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
   if (!args.parse(argc, argv)) return 0;
@@ -76,12 +78,10 @@ int run(int argc, char** argv) {
   if (args.has("--flight-scenario")) {  // the flight model's scenarios, flown offline
     source = args.get("--flight-scenario");
     const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
-    if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
     track = config::load_flight_scenario(source, rate).flight.track;
   } else if (args.has("--scenario")) {
     source = args.get("--scenario");
     const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
-    if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
     try {
       track = offline::make_scenario(source, rate);
     } catch (const std::invalid_argument& e) {
@@ -92,7 +92,6 @@ int run(int argc, char** argv) {
     track = offline::read_track_csv(source);
     if (args.has("--rate")) {
       const double rate = args.get_double("--rate");
-      if (!(rate > 0)) throw cli::UsageError("--rate must be > 0");
       track = offline::resample(track, rate);
     }
   }

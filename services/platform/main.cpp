@@ -89,7 +89,6 @@ struct Config {
 };
 Config load(const cli::Args& args) {
   Config c{args.get_double("--rate"), args.get_double("--state-rate"), {}};
-  if (!(c.rate >= 100 && c.rate <= 10000)) args.fail("--rate", "must be in [100, 10000] Hz");
   if (!(c.state_rate >= c.rate / 8 && c.state_rate <= c.rate))  // at most 8 taken per state
     args.fail("--state-rate", "must be in [--rate / 8, --rate] Hz");
   c.geometry = config::load_geometry(args.get("--geometry"));
@@ -415,6 +414,7 @@ int main(int argc, char** argv) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry, servo and profile limits",
                  service::config_dir() + "/platform/default.yaml")
             .option("--rate", "HZ", "servo loop rate", "1000")
+            .range("--rate", 100, 10000, "Hz")
             .option("--state-rate", "HZ",
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")

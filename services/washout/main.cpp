@@ -367,7 +367,8 @@ int main(int argc, char** argv) {
             .option("--geometry", "FILE.yaml", "motion-base geometry (the pilot's head position)",
                     service::config_dir() + "/platform/default.yaml")
             .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
-            .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500");
+            .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500")
+            .range("--rate", 10, 10000, "Hz");
       },
       run, [](const cli::Args& a) { load(a); });
 }

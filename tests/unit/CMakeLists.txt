@@ -23,3 +23,4 @@ motioncue_test(test_follow SOURCES follow/test_single_writer.cpp LIBS motioncue_
 motioncue_test(test_credentials SOURCES dds/test_credentials.cpp LIBS motioncue_dds)
 motioncue_test(test_stages SOURCES stages/test_step_guard.cpp stages/test_washout_stage.cpp
                stages/test_actuator_stage.cpp stages/test_platform_servo.cpp stages/test_stream_order.cpp LIBS motioncue_stages motioncue_config)
+motioncue_test(test_cli SOURCES cli/test_args.cpp LIBS motioncue_cli)

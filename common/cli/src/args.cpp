@@ -1,6 +1,7 @@
 #include "motioncue/cli/args.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "motioncue/files/read_file.hpp"
 #include "motioncue/files/yaml_duplicates.hpp"
@@ -26,13 +27,13 @@ Args::Args(std::string program, std::string summary)
 Args& Args::option(const std::string& name, const std::string& metavar, const std::string& help,
                    std::optional<std::string> default_value) {
   order_.push_back(name);
-  opts_[name] = {metavar, help, std::move(default_value), false};
+  opts_[name] = {metavar, help, std::move(default_value), false, std::nullopt};
   return *this;
 }
 
 Args& Args::flag(const std::string& name, const std::string& help) {
   order_.push_back(name);
-  opts_[name] = {"", help, std::nullopt, true};
+  opts_[name] = {"", help, std::nullopt, true, std::nullopt};
   return *this;
 }
 
@@ -142,6 +143,24 @@ void Args::fail(const std::string& name, const std::string& message) const {
   throw UsageError(where(name) + ": " + message);
 }
 
+Args& Args::range(const std::string& name, double lo, double hi, const std::string& unit,
+                  bool lo_open) {
+  const auto o = opts_.find(name);
+  if (o == opts_.end() || o->second.is_flag)
+    throw std::logic_error("range() for " + name + ", which is no option taking a value");
+  o->second.range = Range{lo, hi, unit, lo_open};
+  return *this;
+}
+
+std::string Args::Range::text() const {
+  const auto num = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", x);
+    return std::string(buf);
+  };
+  return (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]" + (unit.empty() ? "" : " " + unit);
+}
+
 double Args::get_double(const std::string& name) const {
   const std::string s = get(name);
   char* end = nullptr;
@@ -149,6 +168,11 @@ double Args::get_double(const std::string& name) const {
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
     fail(name, text::quoted(s) + " is not a finite number");
+  const auto o = opts_.find(name);
+  if (o != opts_.end() && o->second.range) {
+    const Range& r = *o->second.range;
+    if (!((r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi)) fail(name, "must be in " + r.text());
+  }
   return v;
 }
 
@@ -175,7 +199,8 @@ std::string Args::help() const {
       left.resize(28, ' ');
     else
       left += "  ";
-    h += left + o.help + (o.def ? " (default " + *o.def + ")" : "") + "\n";
+    h += left + o.help + (o.range ? ", in " + o.range->text() : "") +
+         (o.def ? " (default " + *o.def + ")" : "") + "\n";
   }
   return h;
 }

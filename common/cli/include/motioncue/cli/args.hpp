@@ -30,6 +30,10 @@ class Args {
   Args& option(const std::string& name, const std::string& metavar, const std::string& help,
                std::optional<std::string> default_value = std::nullopt);
   Args& flag(const std::string& name, const std::string& help);
+  // The bounds of a numeric option, checked in one place: get_double() refuses a value outside
+  // them, "must be in [LO, HI] UNIT" (an open lower bound: "(LO, HI]"), and the help shows them.
+  Args& range(const std::string& name, double lo, double hi, const std::string& unit = "",
+              bool lo_open = false);
   // Words after the options (subcommands and their arguments), allowed when declared.
   Args& positionals(const std::string& metavar, const std::string& help);
 
@@ -54,10 +58,17 @@ class Args {
   std::string help() const;
 
  private:
+  struct Range {
+    double lo, hi;
+    std::string unit;
+    bool lo_open;
+    std::string text() const;  // "[100, 10000] Hz"
+  };
   struct Opt {
     std::string metavar, help;
     std::optional<std::string> def;
     bool is_flag;
+    std::optional<Range> range;
   };
   std::string program_, summary_, pos_metavar_, pos_help_;
   std::vector<std::string> order_;
