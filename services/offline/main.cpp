@@ -22,7 +22,7 @@ namespace {
 
 constexpr double kDefaultScenarioRate = 500.0;  // Hz
 
-int run(int argc, char** argv) {
+cli::Args declared() {
   cli::Args args("motioncue-offline",
                  "Runs the hybrid washout over an aircraft motion track and writes one CSV row per "
                  "step.");
@@ -45,28 +45,25 @@ int run(int argc, char** argv) {
       .range("--base-rate", 100, 10000, "Hz")
       .flag("--workspace", "print the single-axis reach of --geometry and exit")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
-  if (!args.parse(argc, argv)) return 0;
+  return args;
+}
 
-  std::optional<platform::Geometry> geometry;
-  if (args.has("--geometry")) geometry = config::load_geometry(args.get("--geometry"));
-  if (args.has("--workspace")) {
-    if (!geometry) throw cli::UsageError("--workspace needs --geometry FILE.yaml");
-    const auto r = platform::workspace_reach(*geometry);
-    const char* names[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
-    std::printf("single-axis reach of %s (from neutral):\n", geometry->name.c_str());
-    for (int a = 0; a < 6; ++a) {
-      const double k = a < 3 ? 1.0 : 1.0 / kDegToRad;
-      std::printf("  %-6s +%.3f / -%.3f %s\n", names[a], r[static_cast<std::size_t>(a)].plus * k,
-                  r[static_cast<std::size_t>(a)].minus * k, a < 3 ? "m" : "deg");
-    }
-    return 0;
+// --workspace: the single-axis reach of the geometry.
+int print_workspace(const std::optional<platform::Geometry>& geometry) {
+  if (!geometry) throw cli::UsageError("--workspace needs --geometry FILE.yaml");
+  const auto r = platform::workspace_reach(*geometry);
+  const char* names[6] = {"surge", "sway", "heave", "roll", "pitch", "yaw"};
+  std::printf("single-axis reach of %s (from neutral):\n", geometry->name.c_str());
+  for (int a = 0; a < 6; ++a) {
+    const double k = a < 3 ? 1.0 : 1.0 / kDegToRad;
+    std::printf("  %-6s +%.3f / -%.3f %s\n", names[a], r[static_cast<std::size_t>(a)].plus * k,
+                r[static_cast<std::size_t>(a)].minus * k, a < 3 ? "m" : "deg");
   }
+  return 0;
+}
 
-  if (args.has("--list-scenarios")) {
-    for (const auto& s : offline::builtin_scenarios())
-      std::cout << s.name << "  (" << s.duration_s << " s)  " << s.formula << "\n";
-    return 0;
-  }
+// The track: from a CSV, a built-in scenario or a flight model's scenario; `source` names it.
+offline::Track load_track(const cli::Args& args, std::string* source_out) {
   if (static_cast<int>(args.has("--input")) + args.has("--scenario") +
           args.has("--flight-scenario") !=
       1)
@@ -74,7 +71,7 @@ int run(int argc, char** argv) {
         "give exactly one of --input FILE.csv, --scenario NAME or --flight-scenario FILE.yaml");
 
   offline::Track track;
-  std::string source;
+  std::string& source = *source_out;
   if (args.has("--flight-scenario")) {  // the flight model's scenarios, flown offline
     source = args.get("--flight-scenario");
     const double rate = args.has("--rate") ? args.get_double("--rate") : kDefaultScenarioRate;
@@ -95,6 +92,52 @@ int run(int argc, char** argv) {
       track = offline::resample(track, rate);
     }
   }
+  return track;
+}
+
+// What the run did, said.
+void print_summary(const std::string& source, const config::ParamSetFile& set,
+                   const offline::Track& track, const offline::RunSummary& sum, double secs,
+                   bool geometry, bool base, const std::string& out) {
+  std::printf("motioncue-offline: %s with %s at %.6g Hz\n", source.c_str(),
+              set.configuration.c_str(), 1.0 / track.dt);
+  std::printf("  steps %llu (rejected %llu), %.3f s wall, %.0f steps/s\n",
+              static_cast<unsigned long long>(sum.steps),
+              static_cast<unsigned long long>(sum.rejected), secs,
+              static_cast<double>(sum.steps) / secs);
+  std::printf("  max |S|    x %.4f  y %.4f  z %.4f m\n", sum.max_abs_S[0], sum.max_abs_S[1],
+              sum.max_abs_S[2]);
+  std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
+              sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
+  if (geometry)
+    std::printf("  actuators: limiting acted in %llu steps, hard clips %llu\n",
+                static_cast<unsigned long long>(sum.limited_steps),
+                static_cast<unsigned long long>(sum.hard_clips));
+  if (base)
+    std::printf(
+        "  base: engaged in %llu ticks, %llu ticks followed, brake overrides %llu, setpoint "
+        "clips %llu, faults %llu, final mode %s\n",
+        static_cast<unsigned long long>(sum.preroll_ticks),
+        static_cast<unsigned long long>(sum.base_ticks),
+        static_cast<unsigned long long>(sum.base_brake_overrides),
+        static_cast<unsigned long long>(sum.base_clamps),
+        static_cast<unsigned long long>(sum.base_faults), sum.base_final_mode.c_str());
+  std::printf("  output %s\n", out.c_str());
+}
+
+int run(int argc, char** argv) {
+  cli::Args args = declared();
+  if (!args.parse(argc, argv)) return 0;
+  std::optional<platform::Geometry> geometry;
+  if (args.has("--geometry")) geometry = config::load_geometry(args.get("--geometry"));
+  if (args.has("--workspace")) return print_workspace(geometry);
+  if (args.has("--list-scenarios")) {
+    for (const auto& s : offline::builtin_scenarios())
+      std::cout << s.name << "  (" << s.duration_s << " s)  " << s.formula << "\n";
+    return 0;
+  }
+  std::string source;
+  const offline::Track track = load_track(args, &source);
   const auto set = config::load_param_set(args.get("--params"), track.dt);
   const std::string out = args.get("--output");
 
@@ -110,30 +153,7 @@ int run(int argc, char** argv) {
   const offline::RunSummary sum = offline::run_offline(track, set.params, out, options);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::printf("motioncue-offline: %s with %s at %.6g Hz\n", source.c_str(),
-              set.configuration.c_str(), 1.0 / track.dt);
-  std::printf("  steps %llu (rejected %llu), %.3f s wall, %.0f steps/s\n",
-              static_cast<unsigned long long>(sum.steps),
-              static_cast<unsigned long long>(sum.rejected), secs,
-              static_cast<double>(sum.steps) / secs);
-  std::printf("  max |S|    x %.4f  y %.4f  z %.4f m\n", sum.max_abs_S[0], sum.max_abs_S[1],
-              sum.max_abs_S[2]);
-  std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
-              sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
-  if (geometry)
-    std::printf("  actuators: limiting acted in %llu steps, hard clips %llu\n",
-                static_cast<unsigned long long>(sum.limited_steps),
-                static_cast<unsigned long long>(sum.hard_clips));
-  if (options.base)
-    std::printf(
-        "  base: engaged in %llu ticks, %llu ticks followed, brake overrides %llu, setpoint "
-        "clips %llu, faults %llu, final mode %s\n",
-        static_cast<unsigned long long>(sum.preroll_ticks),
-        static_cast<unsigned long long>(sum.base_ticks),
-        static_cast<unsigned long long>(sum.base_brake_overrides),
-        static_cast<unsigned long long>(sum.base_clamps),
-        static_cast<unsigned long long>(sum.base_faults), sum.base_final_mode.c_str());
-  std::printf("  output %s\n", out.c_str());
+  print_summary(source, set, track, sum, secs, geometry.has_value(), options.base, out);
   return 0;
 }
 
