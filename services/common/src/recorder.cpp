@@ -94,10 +94,10 @@ bool Recorder::wait(std::chrono::nanoseconds timeout) {
   return impl_->motion.wait(timeout);
 }
 
-std::size_t Recorder::poll() {
+std::size_t Recorder::take_motion() {
   Impl& r = *impl_;
-  std::size_t n = 0;
   msg::AircraftMotion m;
+  std::size_t n = 0;
   while (r.motion.take(m)) {
     header(r.motion_csv, m.header());
     values(r.motion_csv, m.specific_force());
@@ -109,9 +109,16 @@ std::size_t Recorder::poll() {
     stats_.t = m.header().sample_time_s();
     stats_.altitude = m.altitude_m();
     stats_.airspeed = m.airspeed_mps();
-    ++counts_.motion, ++n;
+    ++n;
+    ++counts_.motion;
   }
+  return n;
+}
+
+std::size_t Recorder::take_poses() {
+  Impl& r = *impl_;
   msg::PlatformPose p;
+  std::size_t n = 0;
   while (r.pose.take(p)) {
     header(r.pose_csv, p.header());
     values(r.pose_csv, p.position());
@@ -127,9 +134,16 @@ std::size_t Recorder::poll() {
     }
     for (int i = 0; i < 6; ++i)
       stats_.max_abs[i] = std::max(stats_.max_abs[i], std::abs(stats_.pose[i]));
-    ++counts_.pose, ++n;
+    ++n;
+    ++counts_.pose;
   }
+  return n;
+}
+
+std::size_t Recorder::take_commands() {
+  Impl& r = *impl_;
   msg::ActuatorCommand c;
+  std::size_t n = 0;
   while (r.command.take(c)) {
     header(r.command_csv, c.header());
     values(r.command_csv, c.length());
@@ -140,8 +154,14 @@ std::size_t Recorder::poll() {
     r.command_csv.end_row();
     if ((c.soft_mask() | c.rate_mask() | c.hard_mask()) != 0) ++stats_.limited_commands;
     stats_.hard_clips = c.hard_clips();
-    ++counts_.command, ++n;
+    ++n;
+    ++counts_.command;
   }
+  return n;
+}
+
+void Recorder::take_states() {
+  Impl& r = *impl_;
   msg::PlatformState s;
   while (r.state.take(s)) {
     header(r.state_csv, s.header());
@@ -170,6 +190,10 @@ std::size_t Recorder::poll() {
       stats_.max_latency_ns = std::max<long long>(stats_.max_latency_ns, s.command_latency_ns());
     ++counts_.state;
   }
+}
+
+void Recorder::take_phases() {
+  Impl& r = *impl_;
   msg::FlightPhase f;
   while (r.phase.take(f)) {
     header(r.phase_csv, f.header());
@@ -182,6 +206,10 @@ std::size_t Recorder::poll() {
     stats_.frozen = f.frozen();
     ++counts_.phase;
   }
+}
+
+void Recorder::take_status() {
+  Impl& r = *impl_;
   msg::ParamStatus ps;
   while (r.status.take(ps)) {
     header(r.status_csv, ps.header());
@@ -191,6 +219,14 @@ std::size_t Recorder::poll() {
     r.status_csv.end_row();
     ++counts_.param_status;
   }
+}
+
+// Every sample waiting, topic by topic; the stream samples (motion, poses, commands) counted.
+std::size_t Recorder::poll() {
+  const std::size_t n = take_motion() + take_poses() + take_commands();
+  take_states();
+  take_phases();
+  take_status();
   return n;
 }
 

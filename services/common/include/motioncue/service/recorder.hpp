@@ -53,6 +53,13 @@ class Recorder {
   int matched_writers() const;
 
  private:
+  // Each topic's waiting samples to its CSV and the stats (the streams: the number taken).
+  std::size_t take_motion();
+  std::size_t take_poses();
+  std::size_t take_commands();
+  void take_states();
+  void take_phases();
+  void take_status();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   RecorderCounts counts_;
