@@ -64,24 +64,21 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(k, v.size() - 1)];
 }
 
-void run_transport(const cli::Args& args, const std::string& transport, int domain, double seconds,
-                   double rate) {
-  service::refuse_unsecured(args);  // before any service is started
-  const std::string bin = service::own_dir();
-  const std::vector<std::string> common{
+const char* kChain[3] = {"platform", "actuators", "washout"};
+
+// The chain the bench measures, started here (none with --remote: it runs on another computer).
+std::vector<std::unique_ptr<service::Child>> start_chain(const cli::Args& args,
+                                                         const std::string& transport, int domain) {
+  std::vector<std::unique_ptr<service::Child>> procs;
+  if (args.has("--remote")) return procs;
+  std::vector<std::string> common{
       "--domain", std::to_string(domain), "--transport", transport,
       "--qos",    args.get("--qos"),      "--streams",   args.get("--streams")};
-  std::vector<std::string> common_all = common;
-  if (args.has("--security"))
-    common_all.insert(common_all.end(), {"--security", args.get("--security")});
-  if (args.has("--cpus")) common_all.insert(common_all.end(), {"--cpus", args.get("--cpus")});
-  std::vector<std::unique_ptr<service::Child>> procs;
-  const char* names[3] = {"platform", "actuators", "washout"};
-  const bool remote = args.has("--remote");  // they run on another computer: not started here
-  for (const char* svc : names) {
-    if (remote) break;
-    std::vector<std::string> argv{bin + "/motioncue-" + svc};
-    argv.insert(argv.end(), common_all.begin(), common_all.end());
+  if (args.has("--security")) common.insert(common.end(), {"--security", args.get("--security")});
+  if (args.has("--cpus")) common.insert(common.end(), {"--cpus", args.get("--cpus")});
+  for (const char* svc : kChain) {
+    std::vector<std::string> argv{service::own_dir() + "/motioncue-" + svc};
+    argv.insert(argv.end(), common.begin(), common.end());
     if (std::string(svc) == "platform") argv.push_back("--engage");
     if (args.has("--realtime")) argv.push_back("--realtime");
     procs.push_back(std::make_unique<service::Child>(
@@ -90,9 +87,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
                                 std::chrono::seconds(20)))
       throw std::runtime_error(std::string(svc) + " did not start: " + procs.back()->output());
   }
+  return procs;
+}
 
-  // The bench is the flight model here: real-time like it, when asked.
-  service::RealtimeStart realtime(args, kName);
+// The bench's own participant: the flight model's place, with the bench's identity.
+bus::ParticipantOptions bench_participant(const cli::Args& args, const std::string& transport,
+                                          int domain) {
   bus::ParticipantOptions po;
   po.domain = domain;
   po.transport = bus::parse_transport(transport);
@@ -108,51 +108,53 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     po.security_dir = args.get("--security");
     po.role = args.has("--role") ? args.get("--role") : "bench";
   }
-  bus::Participant part(po);
-  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
-      part, bus::topic::kAircraftMotion, part.stream_profile());
-  // Each platform state as it arrives (on the reader's thread, so its arrival time is exact):
-  // the latency of every command it took, and the round trip, on this computer's clock alone,
-  // from a sample's write here to the arrival here of the first state that took the command made
-  // from it (which includes the wait for that state: up to one state period, 1 ms at
-  // --state-rate 1000).
-  std::mutex m_lat;
-  std::map<unsigned long long, double> latency_us, round_trip_us;  // by command seq
-  std::atomic<bool> measuring{false};
-  std::atomic<int> mode{0};
-  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state(
-      part, bus::topic::kPlatformState, part.stream_profile(), [&](const msg::PlatformState& x) {
-        const std::int64_t now = runtime::monotonic_ns();
-        mode = static_cast<int>(x.mode());
-        if (!measuring) return;
-        std::lock_guard<std::mutex> lk(m_lat);
-        note_latencies(x, latency_us);
-        if (x.taken_count() > 0 && x.header().origin_stamp_ns() > 0)
-          round_trip_us.emplace(x.command_seq(),
-                                static_cast<double>(now - x.header().origin_stamp_ns()) / 1e3);
-      });
-  realtime.raise_new_threads();  // the participant's threads, not this one
-  const std::int64_t give_up = runtime::monotonic_ns() + 20'000'000'000;
-  while (out.matched() < 1 || state.matched() < 1) {
-    if (runtime::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
-    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
-  }
-  // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
-  while (mode != static_cast<int>(msg::PlatformMode::ENGAGED) && runtime::monotonic_ns() < give_up)
-    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
-  measuring = true;
+  return po;
+}
 
-  // Load: CPU hogs at normal priority for the measurement, stopped with it.
-  std::vector<std::unique_ptr<service::Child>> hogs;
-  for (long h = 0; h < args.get_int("--hogs", 0, 16); ++h)
-    hogs.push_back(std::make_unique<service::Child>(
-        std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"}, "/dev/null"));
-  service::raise_loop_priority(args, kName, service::kFlightPriority);
+// Each platform state as it arrives (on the reader's thread, so its arrival time is exact): the
+// latency of every command it took, and the round trip, on this computer's clock alone, from a
+// sample's write here to the arrival here of the first state that took the command made from it
+// (which includes the wait for that state: up to one state period, 1 ms at --state-rate 1000).
+class StateProbe {
+ public:
+  explicit StateProbe(bus::Participant& part)
+      : state_(part, bus::topic::kPlatformState, part.stream_profile(),
+               [this](const msg::PlatformState& x) { note(x); }) {}
+  std::size_t matched() const { return state_.matched(); }
+  bool engaged() const { return mode_ == static_cast<int>(msg::PlatformMode::ENGAGED); }
+  void start() { measuring_ = true; }
+  void stop() { state_.stop(); }  // no more notes: the maps are the caller's thread's now
+  std::vector<double> latencies() const { return values(latency_us_); }
+  std::vector<double> round_trips() const { return values(round_trip_us_); }
+
+ private:
+  void note(const msg::PlatformState& x) {
+    const std::int64_t now = runtime::monotonic_ns();
+    mode_ = static_cast<int>(x.mode());
+    if (!measuring_) return;
+    std::lock_guard<std::mutex> lk(m_);
+    note_latencies(x, latency_us_);
+    if (x.taken_count() > 0 && x.header().origin_stamp_ns() > 0)
+      round_trip_us_.emplace(x.command_seq(),
+                             static_cast<double>(now - x.header().origin_stamp_ns()) / 1e3);
+  }
+  static std::vector<double> values(const std::map<unsigned long long, double>& by_seq) {
+    std::vector<double> v;
+    for (const auto& [seq, us] : by_seq) v.push_back(us);
+    return v;
+  }
+  std::mutex m_;
+  std::map<unsigned long long, double> latency_us_, round_trip_us_;  // by command seq
+  std::atomic<bool> measuring_{false};
+  std::atomic<int> mode_{0};
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+};
+
+// The uncoordinated roll at `rate` for `n` samples on absolute deadlines; the wall time taken.
+double fly(bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType>& out, double rate,
+           std::size_t n) {
   const offline::Track track = offline::make_scenario("uncoordinated-roll", rate);
   const auto period = static_cast<std::int64_t>(1e9 / rate);
-  const auto n = static_cast<std::size_t>(seconds * rate);
-  std::vector<ProcUse> use0;
-  for (auto& p : procs) use0.push_back(proc_use(p->pid()));
   msg::AircraftMotion m;
   m.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
   std::int64_t deadline = runtime::monotonic_ns();
@@ -172,13 +174,49 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
     out.write(m);
     deadline += period;
   }
-  const double wall = static_cast<double>(runtime::monotonic_ns() - t_start) / 1e9;
-  runtime::sleep_until_ns(runtime::monotonic_ns() + 50'000'000);
-  state.stop();  // no more notes: the maps are this thread's now
+  return static_cast<double>(runtime::monotonic_ns() - t_start) / 1e9;
+}
 
-  std::vector<double> v, rt;
-  for (const auto& [seq, us] : latency_us) v.push_back(us);
-  for (const auto& [seq, us] : round_trip_us) rt.push_back(us);
+void print_line(const char* what, const std::vector<double>& x) {
+  std::printf("  %-10s p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n", what,
+              percentile(x, 50), percentile(x, 99), percentile(x, 99.9),
+              x.empty() ? NAN : *std::max_element(x.begin(), x.end()));
+}
+
+void run_transport(const cli::Args& args, const std::string& transport, int domain, double seconds,
+                   double rate) {
+  service::refuse_unsecured(args);  // before any service is started
+  std::vector<std::unique_ptr<service::Child>> procs = start_chain(args, transport, domain);
+  const bool remote = args.has("--remote");
+  service::RealtimeStart realtime(args, kName);  // the bench is the flight model: real-time too
+  bus::Participant part(bench_participant(args, transport, domain));
+  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> out(
+      part, bus::topic::kAircraftMotion, part.stream_profile());
+  StateProbe probe(part);
+  realtime.raise_new_threads();  // the participant's threads, not this one
+  const std::int64_t give_up = runtime::monotonic_ns() + 20'000'000'000;
+  while (out.matched() < 1 || probe.matched() < 1) {
+    if (runtime::monotonic_ns() > give_up) throw std::runtime_error("the services did not match");
+    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
+  }
+  // Let the base engage (about 3 s) before measuring; it takes commands once ENGAGED.
+  while (!probe.engaged() && runtime::monotonic_ns() < give_up)
+    runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
+  probe.start();
+  // Load: CPU hogs at normal priority for the measurement, stopped with it.
+  std::vector<std::unique_ptr<service::Child>> hogs;
+  for (long h = 0; h < args.get_int("--hogs", 0, 16); ++h)
+    hogs.push_back(std::make_unique<service::Child>(
+        std::vector<std::string>{"/bin/sh", "-c", "while :; do :; done"}, "/dev/null"));
+  service::raise_loop_priority(args, kName, service::kFlightPriority);
+  const auto n = static_cast<std::size_t>(seconds * rate);
+  std::vector<ProcUse> use0;
+  for (auto& p : procs) use0.push_back(proc_use(p->pid()));
+  const double wall = fly(out, rate, n);
+  runtime::sleep_until_ns(runtime::monotonic_ns() + 50'000'000);
+  probe.stop();
+
+  const std::vector<double> v = probe.latencies(), rt = probe.round_trips();
   std::printf(
       "%s over %s, %s streams%s: %zu samples at %.0f Hz, %zu commands seen at the platform\n",
       kName,
@@ -187,17 +225,12 @@ void run_transport(const cli::Args& args, const std::string& transport, int doma
                            : "the network (a split deployment)",
       args.get("--streams").c_str(), args.has("--security") ? ", DDS Security" : "", n, rate,
       v.size());
-  const auto line = [](const char* what, const std::vector<double>& x) {
-    std::printf("  %-10s p50 %7.1f us   p99 %7.1f us   p99.9 %7.1f us   max %7.1f us\n", what,
-                percentile(x, 50), percentile(x, 99), percentile(x, 99.9),
-                x.empty() ? NAN : *std::max_element(x.begin(), x.end()));
-  };
   // One way (the platform's clock minus this one's): meaningful only on one computer.
-  if (!remote) line("latency", v);
-  line("round trip", rt);
-  for (std::size_t i = 0; i < procs.size() && !remote; ++i) {
+  if (!remote) print_line("latency", v);
+  print_line("round trip", rt);
+  for (std::size_t i = 0; i < procs.size(); ++i) {
     const ProcUse u = proc_use(procs[i]->pid());
-    std::printf("  motioncue-%-10s resident %5.1f MB   cpu %5.2f %% of a core\n", names[i],
+    std::printf("  motioncue-%-10s resident %5.1f MB   cpu %5.2f %% of a core\n", kChain[i],
                 u.rss_mb, 100.0 * (u.cpu_s - use0[i].cpu_s) / wall);
   }
   for (auto it = procs.rbegin(); it != procs.rend(); ++it) (*it)->stop();
