@@ -314,12 +314,18 @@ TEST(Spoofing, ForeignParameterTargetsAreRefusedAndTheSupervisorKeepsControl) {
   msg::ParamTargets valid;
   ASSERT_TRUE(eventually([&] { return targets_in.take(valid); }));
   ASSERT_TRUE(eventually([&] { return targets_out.matched() >= 1; }));  // the washout
+  // And the washout follows the supervisor: it has taken its targets (without security the first
+  // writer a washout hears is the one it follows, so the spoof waits until that is settled).
+  msg::ParamStatus st;
+  ASSERT_TRUE(eventually([&] {
+    return status_in.take(st) && st.target_revision() == valid.revision() &&
+           st.set_name() == valid.set_name();
+  })) << "the washout did not take the supervisor's targets";
   msg::ParamTargets spoof = valid;
   spoof.revision(valid.revision() + 1000);
   spoof.set_name("FOREIGN-TARGETS");
   spoof.header().seq(1);
   targets_out.write(spoof);
-  msg::ParamStatus st;
   ASSERT_TRUE(eventually([&] {
     return status_in.take(st) &&
            st.rejected_reason().find(follow::writer_text(targets_out.id())) != std::string::npos;
