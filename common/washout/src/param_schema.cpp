@@ -1,7 +1,9 @@
 #include "motioncue/washout/param_schema.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <sstream>
+#include <stdexcept>
 
 #include "motioncue/math/frames.hpp"
 
@@ -32,111 +34,82 @@ double ParamSpec::get(const WashoutParams& p) const {
 
 namespace {
 
-// Per-pair symbol suffix as in the paper (x: surge/pitch, y: sway/roll, z: heave/yaw).
-constexpr const char* kPairSuffix[kNumPairs] = {"x", "y", "z"};
-constexpr const char* kRotName[kNumPairs] = {"theta", "phi", "psi"};
+// Where a parameter lives in ChannelParams: a scalar member, or an element of an array member.
+struct Binding {
+  double ChannelParams::*field = nullptr;
+  std::array<double, 10> ChannelParams::*array10 = nullptr;
+  std::array<double, 4> ChannelParams::*array4 = nullptr;
+  std::size_t index = 0;
+};
+// An element past the array's end fails the build (a throw is not a constant expression).
+constexpr Binding place(double ChannelParams::*m) {
+  return {m, nullptr, nullptr, 0};
+}
+constexpr Binding place(std::array<double, 4> ChannelParams::*m, std::size_t i) {
+  return i < 4 ? Binding{nullptr, nullptr, m, i} : throw std::out_of_range("past P0 or G");
+}
+constexpr Binding place(std::array<double, 10> ChannelParams::*m, std::size_t i) {
+  return i < 10 ? Binding{nullptr, m, nullptr, i} : throw std::out_of_range("past W");
+}
+
+// One row of the table that the build generates from configs/schema/washout.yaml.
+struct SchemaRow {
+  std::size_t pair;
+  const char* key;
+  const char* symbol;
+  const char* unit;
+  double to_si;
+  double min, max, rate_limit;
+  const char* description;
+  Binding at;
+};
+
+#include "param_table.inc"
+
+static_assert(std::size(kSchemaPairs) == kNumPairs, "the schema declares one section a pair");
 
 }  // namespace
 
 const std::vector<std::string>& ParamSchema::groups() {
-  static const std::vector<std::string> g{"surge_pitch", "sway_roll", "heave_yaw"};
+  static const std::vector<std::string> g(std::begin(kSchemaPairs), std::end(kSchemaPairs));
   return g;
 }
 
 ParamSchema::ParamSchema() {
-  // Bounds and rate limits are the project's choices (the paper gives none): wide enough for
-  // every configuration of Tables 1 and 2, rates slow enough that a full set change takes a
-  // few seconds. Discrete stability is checked separately by validate().
-  for (std::size_t c = 0; c < kNumPairs; ++c) {
-    const std::string grp = groups()[c];
-    const std::string sfx = kPairSuffix[c];
-    auto add = [&](std::string key, std::string symbol, std::string unit, double to_si, double lo,
-                   double hi, double rate, std::string desc) -> ParamSpec& {
-      ParamSpec s;
-      s.name = grp + "." + key;
-      s.group = grp;
-      s.key = std::move(key);
-      s.symbol = std::move(symbol);
-      s.unit = std::move(unit);
-      s.to_si = to_si;
-      s.min = lo;
-      s.max = hi;
-      s.rate_limit = rate;
-      s.description = std::move(desc);
-      s.pair = c;
-      specs_.push_back(std::move(s));
-      return specs_.back();
-    };
-    const bool tilted = c != static_cast<std::size_t>(Pair::kHeaveYaw);
-    const bool heave_yaw = !tilted;
-
-    add("K_A_t", std::string("K_A^") + kPairSuffix[c], "-", 1, 0, 2, 0.1,
-        "scale of the specific-force increment")
-        .field = &ChannelParams::K_t;
-    add("K_A_r", std::string("K_A^") + kRotName[c], "-", 1, 0, 2, 0.1, "scale of the angular rate")
-        .field = &ChannelParams::K_r;
-    add("f_limit_mps2", "LIM_f", "m/s^2", 1, 0, 20, 1,
-        "limit of the scaled specific-force increment")
-        .field = &ChannelParams::f_limit;
-    add("w_limit_dps", "LIM_w", "deg/s", kDegToRad, 0, 120, 10, "limit of the scaled angular rate")
-        .field = &ChannelParams::w_limit;
-
-    const char* p_unit[4] = {"-", "1/s^2", "1/s", "-"};
-    const double p_max[4] = {2, 400, 100, 2};
-    const double p_rate[4] = {0.1, 2, 1, 0.1};
-    const char* p_desc[4] = {"reference translational gain", "reference translational w_n^2",
-                             "reference translational 2 zeta w_n", "reference rotational gain"};
-    for (std::size_t i = 0; i < 4; ++i) {
-      const std::string n = std::to_string(i + 1);
-      add("P" + n + "0", "P_" + sfx + n + "0", p_unit[i], 1, i == 1 || i == 2 ? 0.01 : 0, p_max[i],
-          p_rate[i], p_desc[i])
-          .array4 = &ChannelParams::P0;
-      specs_.back().index = i;
-    }
-    for (std::size_t i = 0; i < 4; ++i) {
-      const std::string n = std::to_string(i + 1);
-      add("G" + n, "G_" + sfx + n, "-", 1, 0, 1e5, 100, "steepest-descent slope of P" + n).array4 =
-          &ChannelParams::G;
-      specs_.back().index = i;
-    }
-    for (std::size_t k = 0; k < 10; ++k) {
-      const std::string n = std::to_string(k);
-      add("W" + n, "W_" + sfx + n, "-", 1, 0, 1e5, 50, "cost weight of error e" + n).array10 =
-          &ChannelParams::W;
-      specs_.back().index = k;
-    }
-    if (tilted) {
-      add("K1", "K_" + sfx + "1", "1/s^2", 1, 0.01, 400, 5, "tilt low-pass w_n^2").field =
-          &ChannelParams::K1;
-      add("K2", "K_" + sfx + "2", "1/s", 1, 0.01, 100, 2, "tilt low-pass 2 zeta w_n").field =
-          &ChannelParams::K2;
-      // Not zero: a zero limit freezes the tilt wherever it stands.
-      add("tilt_rate_limit_dps", "LIM", "deg/s", kDegToRad, 0.1, 10, 1, "tilt-rate limit").field =
-          &ChannelParams::tilt_rate_limit;
-      // Not the paper's: 0 keeps its behaviour. Above 0, the tilt rate changes no faster than
-      // this, so that the pilot's head does not feel the rate limit let go (omega_dot x r_p).
-      add("tilt_accel_limit_dps2", "LIM_a", "deg/s^2", kDegToRad, 0, 1000, 10,
-          "tilt angular-acceleration limit (0: none)")
-          .field = &ChannelParams::tilt_accel_limit;
-    }
-    add("K3", "K_" + sfx + "3", "1/s", 1, 0.001, 50, 0.2, "rotational high-pass break frequency")
-        .field = &ChannelParams::K3;
-    if (heave_yaw) {
-      add("K4", "K_z4", "1/s^2", 1, 0, 100, 0.2, "yaw high-pass w_n^2 (second order)").field =
-          &ChannelParams::K4;
-      add("Kzb", "K_zb", "1/s", 1, 0.001, 50, 0.2, "heave pre-filter break frequency").field =
-          &ChannelParams::Kzb;
-    }
-    add("P23_band_lo", "-", "-", 1, 0.01, 1, 0.5, "lowest P2, P3 as a fraction of reference")
-        .field = &ChannelParams::band_lo;
-    add("P23_band_hi", "-", "-", 1, 1, 100, 0.5, "highest P2, P3 as a multiple of reference")
-        .field = &ChannelParams::band_hi;
+  for (const SchemaRow& row : kSchemaRows) {
+    ParamSpec s;
+    s.group = kSchemaPairs[row.pair];
+    s.key = row.key;
+    s.name = s.group + "." + s.key;
+    s.symbol = row.symbol;
+    s.unit = row.unit;
+    s.to_si = row.to_si;
+    s.min = row.min;
+    s.max = row.max;
+    s.rate_limit = row.rate_limit;
+    s.description = row.description;
+    s.pair = row.pair;
+    s.field = row.at.field;
+    s.array10 = row.at.array10;
+    s.array4 = row.at.array4;
+    s.index = row.at.index;
+    specs_.push_back(std::move(s));
   }
+  for (std::size_t c = 0; c < kNumPairs; ++c)
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::string key = "P" + std::to_string(i + 1) + "0";
+      const ParamSpec* s = find(groups()[c], key);
+      return_rates_[c][i] = s->rate_limit * s->to_si;
+    }
 }
 
 const ParamSchema& ParamSchema::instance() {
   static const ParamSchema schema;
   return schema;
+}
+
+const ReturnRates& schema_return_rates() {
+  return ParamSchema::instance().return_rates();
 }
 
 const ParamSpec* ParamSchema::find(std::string_view name) const {

@@ -52,16 +52,10 @@ std::pair<std::array<double, 4>, std::array<double, 4>> bounds(const ChannelPara
 
 }  // namespace
 
-WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head)
-    : r_p_(pilot_head) {
+WashoutFilter::WashoutFilter(const WashoutParams& params, const Vec3& pilot_head,
+                             const ReturnRates& return_rates)
+    : r_p_(pilot_head), return_rate_(return_rates) {
   set_params(params);
-  // A P whose slope is zero returns to its reference at the rate declared for that reference.
-  const ParamSchema& schema = ParamSchema::instance();
-  for (std::size_t c = 0; c < kNumPairs; ++c)
-    for (std::size_t i = 0; i < 4; ++i) {
-      const ParamSpec* s = schema.find(ParamSchema::groups()[c], "P" + std::to_string(i + 1) + "0");
-      return_rate_[c][i] = s->rate_limit * s->to_si;
-    }
   reset();
 }
 

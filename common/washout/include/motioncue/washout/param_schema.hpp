@@ -1,8 +1,10 @@
 // The single declaration of every washout parameter: name, paper symbol, unit, bounds and the
-// rate limit for live changes. YAML loading and storing, validation, the console's listing and
-// the supervisory rate limiter are all driven by this table.
+// rate limit for live changes. The table is declared in configs/schema/washout.yaml and
+// generated from it at build time. YAML loading and storing, validation, the console's listing,
+// the supervisory rate limiter and the adaptive P's return rates are all driven by it.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -43,6 +45,9 @@ class ParamSchema {
   const ParamSpec* find(std::string_view group, std::string_view key) const;
   static const std::vector<std::string>& groups();
 
+  // The declared rate limits of the references P_i0, SI per second (params.hpp).
+  const ReturnRates& return_rates() const { return return_rates_; }
+
   // Values in SI units, in schema order, and back.
   std::vector<double> flatten(const WashoutParams& p) const;
   void unflatten(const std::vector<double>& values, WashoutParams& p) const;
@@ -50,6 +55,7 @@ class ParamSchema {
  private:
   ParamSchema();
   std::vector<ParamSpec> specs_;
+  ReturnRates return_rates_{};
 };
 
 std::string_view cost_order_name(CostOrder o);  // "2", "4", "6", "PL"

@@ -45,6 +45,12 @@ struct WashoutParams {
   const ChannelParams& operator[](Pair p) const { return ch[static_cast<std::size_t>(p)]; }
 };
 
+// The rate (SI per second) at which an adaptive P_i whose slope is zero returns to its
+// reference P_i0, [pair][i] for P1..P4. The schema's are the declared rate limits of the
+// references (configs/schema/washout.yaml): schema_return_rates().
+using ReturnRates = std::array<std::array<double, 4>, kNumPairs>;
+const ReturnRates& schema_return_rates();
+
 bool operator==(const ChannelParams& a, const ChannelParams& b);
 inline bool operator!=(const ChannelParams& a, const ChannelParams& b) {
   return !(a == b);

@@ -52,8 +52,10 @@ struct WashoutOutput {
 
 class WashoutFilter {
  public:
-  // pilot_head: the pilot's head from the SRP, simulator axes, m.
-  explicit WashoutFilter(const WashoutParams& params, const Vec3& pilot_head = Vec3::Zero());
+  // pilot_head: the pilot's head from the SRP, simulator axes, m. return_rates: how fast a P
+  // whose slope is zero returns to its reference (params.hpp).
+  explicit WashoutFilter(const WashoutParams& params, const Vec3& pilot_head = Vec3::Zero(),
+                         const ReturnRates& return_rates = schema_return_rates());
 
   // Takes effect from the next pass; states and the adaptation P - P0 are kept, so a change of
   // a reference P0 carries P along. Callers ramp values through eq. (5) (ParamRateLimiter).
@@ -101,7 +103,7 @@ class WashoutFilter {
   RotationIS rot_{trig_};         // L_IS of trig_, shared the same way
   std::uint64_t rejected_ = 0;
   std::uint64_t resets_ = 0;
-  std::array<std::array<double, 4>, kNumPairs> return_rate_{};  // of P - P0 when G = 0, SI/s
+  ReturnRates return_rate_{};  // of P - P0 when G = 0, SI/s
   // Formed by set_params(): per pair, bit i set where W_i != 0 and where G_(i+1) != 0; the P
   // and P - P0 a pair of zero slopes holds once no deviation is left.
   std::array<std::uint16_t, kNumPairs> weights_{};
