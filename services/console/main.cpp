@@ -499,7 +499,7 @@ const washout::ParamSpec* spec_of(const std::string& name) {
 std::optional<double> value_of(const std::vector<msg::Param>& params, const std::string& name) {
   const auto* spec = spec_of(name);
   for (const auto& p : params)
-    if (p.name() == name && spec) return p.value() / spec->to_si;
+    if (p.name() == name && spec) return spec->to_file(p.value());
   return std::nullopt;
 }
 
@@ -667,7 +667,7 @@ int do_set(Station& st, const std::string& typed, const std::string& text, std::
   msg::ParamRequest r;
   r.kind(msg::ParamRequestKind::SET_ONE);
   r.name(s.name);
-  r.value(*value);
+  r.value(s.from_file(*value));  // SI on the wire
   std::string reason;
   const int rc = st.request(r, &reason);
   if (rc == 0) {
@@ -698,9 +698,7 @@ int do_load(Station& st, const std::string& path, std::ostream& out) {
   r.kind(msg::ParamRequestKind::SET_ALL);
   r.set_name(f.configuration);
   r.cost_order(service::wire_cost_order(f.params.cost_order));
-  service::fill_params(r.params(), f.params);
-  for (auto& p : r.params())  // file units, exactly what the set file's values give in SI
-    p.value(config::file_value(p.value(), spec_of(p.name())->to_si));
+  service::fill_params(r.params(), f.params);  // SI, as the set file's values give it
   std::string reason;
   const int rc = st.request(r, &reason);
   out << (rc == 0 ? "applied: set " + f.configuration + " from " + path

@@ -32,16 +32,11 @@ std::int64_t wall_ns() {
       .count();
 }
 
-// A whole set from a request (file units, as in a set file) into SI.
+// A whole set from a request (SI, as every value on the wire).
 bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std::string* why) {
-  std::vector<msg::Param> si = r.params();
-  for (auto& p : si) {
-    const auto* spec = washout::ParamSchema::instance().find(p.name());
-    if (spec != nullptr) p.value(p.value() * spec->to_si);
-  }
   out.name = r.set_name();
   return service::plain_name("set name", r.set_name(), why) &&
-         service::params_from(si, r.cost_order(), out.params, why);
+         service::params_from(r.params(), r.cost_order(), out.params, why);
 }
 
 // What the supervisor loads before its participant (and --check validates): the pilot's profile,

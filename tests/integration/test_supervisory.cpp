@@ -166,8 +166,15 @@ TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndLeaveTheSetUnchanged) {
   EXPECT_NE(r.output.find("unstable"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("with surge_pitch.G3 = 1, surge_pitch.P20"), std::string::npos)
       << "the refusal names the change that caused it: " << r.output;
+  // Degrees on the console, radians on the wire (SI), degrees in the history: exactly.
+  EXPECT_EQ(rc(run_command(console(28, "set surge_pitch.tilt_rate_limit_dps 2.5"))), 0);
+  r = run_command(console(28, "history"));
+  EXPECT_NE(r.output.find("surge_pitch.tilt_rate_limit_dps 3 -> 2.5 (deg/s)"), std::string::npos)
+      << r.output;
   // Nothing of the refused requests took effect: target and effective G3 are still 0, P10 1.
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  r = run_command(console(28, "get surge_pitch.tilt_rate_limit_dps"));
+  EXPECT_NE(r.output.find("present  2.5    target  2.5"), std::string::npos) << r.output;
   r = run_command(console(28, "get surge_pitch.G3"));
   EXPECT_NE(r.output.find("present  0    target  0"), std::string::npos) << r.output;
   r = run_command(console(28, "get sway_roll.P10"));
@@ -402,8 +409,6 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   r.set_name(std::string(100'000, 's'));
   r.cost_order(valid.cost_order());
   r.params(valid.params());
-  const auto& schema = washout::ParamSchema::instance();
-  for (auto& p : r.params()) p.value(p.value() / schema.find(p.name())->to_si);  // file units
   requests.write(r);
   ASSERT_TRUE(answer(2));
   EXPECT_FALSE(sup.last_request_accepted());

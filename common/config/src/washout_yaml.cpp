@@ -55,7 +55,7 @@ ParamSetFile parse_param_set(const std::string& text, const std::string& source,
       doc.fail(sec[s.key], s.name,
                format_exact(v) + " " + s.unit + " is outside [" + format_exact(s.min) + ", " +
                    format_exact(s.max) + "]");
-    s.ref(out.params) = v * s.to_si;
+    s.ref(out.params) = s.from_file(v);
   }
   const auto issues = washout::validate(out.params, loop_dt);
   if (!issues.empty()) {
@@ -69,31 +69,6 @@ ParamSetFile load_param_set(const std::string& path, double loop_dt) {
   return parse_param_set(read_text_file(path), path, loop_dt);
 }
 
-// The value to write: the shortest decimal of up to 15 digits that reads back as exactly `si`,
-// else the shortest that does at all (17 digits at most).
-std::string file_text(double si, double to_si) {
-  const double x = si / to_si, a = std::abs(x);
-  // Plain notation for whole-number magnitudes up to 15 digits (30, not 3e+01).
-  const int whole = a >= 1 && a < 1e15 ? static_cast<int>(std::floor(std::log10(a))) + 1 : 1;
-  char buf[32];
-  for (int p = 1; p <= 15; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", std::max(p, whole), x);
-    const double back = std::strtod(buf, nullptr) * to_si;
-    if (back == si) return buf;
-  }
-  return format_exact(file_value(si, to_si));
-}
-
-double file_value(double si, double to_si) {
-  // The decimal written must give back exactly `si` when multiplied by to_si on load.
-  double x = si / to_si;
-  for (int i = 0; i < 8 && x * to_si != si; ++i) {
-    const double up = std::nextafter(x, HUGE_VAL), down = std::nextafter(x, -HUGE_VAL);
-    x = std::abs(up * to_si - si) < std::abs(down * to_si - si) ? up : down;
-  }
-  return x;
-}
-
 std::string dump_param_set(const ParamSetFile& set) {
   const ParamSchema& schema = ParamSchema::instance();
   std::string out = "# motioncue washout parameter set (written by motioncue)\n";
@@ -104,7 +79,7 @@ std::string dump_param_set(const ParamSetFile& set) {
     out += g + ":\n";
     for (const auto& s : schema.specs()) {
       if (s.group != g) continue;
-      out += "  " + s.key + ": " + file_text(s.get(set.params), s.to_si);
+      out += "  " + s.key + ": " + s.file_text(s.get(set.params));
       out += "  # " + s.symbol + ", " + s.unit + ": " + s.description + "\n";
     }
   }

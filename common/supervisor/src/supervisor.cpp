@@ -44,33 +44,24 @@ void Supervisor::record(const Origin& from, std::string what) {
   ++changes_;
 }
 
-namespace {
-
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return buf;
-}
-
-}  // namespace
-
 Result Supervisor::set_one(const std::string& name, double value, const Origin& from) {
   const auto* spec = washout::ParamSchema::instance().find(name);
   if (spec == nullptr) return {false, "unknown parameter " + text::quoted(name)};
   if (!std::isfinite(value)) return {false, name + ": is not a finite number"};
   washout::WashoutParams candidate = target_.params;
-  const double before = spec->get(candidate) / spec->to_si;
-  spec->ref(candidate) = value * spec->to_si;
+  const double before = spec->get(candidate);
+  spec->ref(candidate) = value;
   Result r = check(candidate);
   if (!r.accepted) {
     if (r.reason.compare(0, name.size() + 1, name + ":") != 0)
-      r.reason = "with " + name + " = " + number(value) + ", " + r.reason;
+      r.reason = "with " + name + " = " + spec->file_text(value) + ", " + r.reason;
     return r;
   }
   target_.params = candidate;
   ++revision_;
   modified_ = true;
-  record(from, name + " " + number(before) + " -> " + number(value) + " (" + spec->unit + ")");
+  record(from, name + " " + spec->file_text(before) + " -> " + spec->file_text(value) + " (" +
+                   spec->unit + ")");
   return r;
 }
 

@@ -8,7 +8,7 @@ ParamRateLimiter::ParamRateLimiter(const WashoutParams& initial)
     : schema_(ParamSchema::instance()), target_(initial), effective_(initial) {
   target_flat_ = schema_.flatten(initial);
   effective_flat_ = target_flat_;
-  for (const auto& s : schema_.specs()) rate_si_.push_back(s.rate_limit * s.to_si);
+  for (const auto& s : schema_.specs()) rate_si_.push_back(s.from_file(s.rate_limit));
 }
 
 void ParamRateLimiter::set_target(const WashoutParams& target) {

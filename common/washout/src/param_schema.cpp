@@ -1,6 +1,10 @@
 #include "motioncue/washout/param_schema.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +34,28 @@ double& ParamSpec::ref(WashoutParams& p) const {
 
 double ParamSpec::get(const WashoutParams& p) const {
   return ref(const_cast<WashoutParams&>(p));  // ref() does not modify; one accessor, not two
+}
+
+double ParamSpec::to_file(double si) const {
+  double x = si / to_si;
+  for (int i = 0; i < 8 && from_file(x) != si; ++i) {
+    const double up = std::nextafter(x, HUGE_VAL), down = std::nextafter(x, -HUGE_VAL);
+    x = std::abs(from_file(up) - si) < std::abs(from_file(down) - si) ? up : down;
+  }
+  return x;
+}
+
+std::string ParamSpec::file_text(double si) const {
+  const double x = to_file(si), a = std::abs(x);
+  // Plain notation for whole-number magnitudes up to 15 digits (30, not 3e+01).
+  const int whole = a >= 1 && a < 1e15 ? static_cast<int>(std::floor(std::log10(a))) + 1 : 1;
+  char buf[32];
+  for (int digits = 1; digits <= 15; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", std::max(digits, whole), x);
+    if (from_file(std::strtod(buf, nullptr)) == si) return buf;
+  }
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 namespace {
@@ -99,7 +125,7 @@ ParamSchema::ParamSchema() {
     for (std::size_t i = 0; i < 4; ++i) {
       const std::string key = "P" + std::to_string(i + 1) + "0";
       const ParamSpec* s = find(groups()[c], key);
-      return_rates_[c][i] = s->rate_limit * s->to_si;
+      return_rates_[c][i] = s->from_file(s->rate_limit);
     }
 }
 
@@ -195,7 +221,7 @@ std::vector<ParamIssue> validate(const WashoutParams& p, double dt) {
   std::vector<ParamIssue> issues;
   const ParamSchema& schema = ParamSchema::instance();
   for (const auto& s : schema.specs()) {
-    const double v = s.get(p) / s.to_si;
+    const double v = s.to_file(s.get(p));
     if (!std::isfinite(v)) {
       issues.push_back({s.name, "is not a finite number"});
     } else if (v < s.min || v > s.max) {

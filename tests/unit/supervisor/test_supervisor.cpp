@@ -17,17 +17,17 @@ NamedSet load(const std::string& name) {
   return {f.configuration, f.params};
 }
 
-TEST(Supervisor, AValidChangeIsAppliedInFileUnitsAndRaisesTheRevision) {
+TEST(Supervisor, AValidChangeIsAppliedInSIAndRaisesTheRevision) {
   Supervisor s(load("AW4G"), 0.002);
   EXPECT_EQ(s.revision(), 1u);
   Result r = s.set_one("sway_roll.G1", 40);
   EXPECT_TRUE(r.accepted) << r.reason;
   EXPECT_EQ(s.target().params[washout::Pair::kSwayRoll].G[0], 40);
   EXPECT_EQ(s.revision(), 2u);
-  r = s.set_one("surge_pitch.tilt_rate_limit_dps", 2.5);  // degrees in, radians inside
+  r = s.set_one("surge_pitch.tilt_rate_limit_dps", 2.5 * M_PI / 180);  // SI in: rad/s
   EXPECT_TRUE(r.accepted);
-  EXPECT_NEAR(s.target().params[washout::Pair::kSurgePitch].tilt_rate_limit, 2.5 * M_PI / 180,
-              1e-15);
+  EXPECT_EQ(s.target().params[washout::Pair::kSurgePitch].tilt_rate_limit, 2.5 * M_PI / 180);
+  EXPECT_EQ(s.history().back().what, "surge_pitch.tilt_rate_limit_dps 3 -> 2.5 (deg/s)");
 }
 
 TEST(Supervisor, InvalidRequestsAreRefusedWithReasonsAndChangeNothing) {

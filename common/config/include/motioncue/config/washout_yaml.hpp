@@ -27,10 +27,6 @@ std::string dump_param_set(const ParamSetFile& set);
 // Writes to a temporary file next to `path` and renames it: never half a file.
 void store_param_set(const std::string& path, const ParamSetFile& set);
 
-// The value in file units that gives back exactly `si` when multiplied by `to_si` (as a loader
-// does): what a set sent in file units must carry, so that it arrives bit for bit.
-double file_value(double si, double to_si);
-
 // Shortest text that reads back as exactly v.
 std::string format_exact(double v);
 

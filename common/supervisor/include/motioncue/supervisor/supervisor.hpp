@@ -67,8 +67,9 @@ class Supervisor {
   // loop_dt: the washout's step, for the stability check of every set it is given.
   Supervisor(NamedSet initial, double loop_dt, std::optional<Schedule> schedule = std::nullopt);
 
-  // value in the schema's file unit (degrees where the schema says deg/s, ...). A change that
-  // makes another parameter invalid (an unstable adaptive range) says which change did it.
+  // value in SI (radians where the schema's file unit is deg/s, ...), as on the wire; the
+  // history and the reasons show it in the file unit. A change that makes another parameter
+  // invalid (an unstable adaptive range) says which change did it.
   Result set_one(const std::string& name, double value, const Origin& from = {});
   Result set_all(const NamedSet& set, const Origin& from = {});
   // Another pilot's profile (loaded by the caller): its set, and its schedule or none. The set is

@@ -33,6 +33,15 @@ struct ParamSpec {
 
   double& ref(WashoutParams& p) const;
   double get(const WashoutParams& p) const;  // SI
+
+  // The one conversion between SI (inside, and on the wire) and the file unit (files, the
+  // console, the supervisor's log).
+  double from_file(double file_value) const { return file_value * to_si; }
+  // The file value that gives back exactly `si` through from_file().
+  double to_file(double si) const;
+  // The shortest decimal of up to 15 digits whose from_file() is exactly `si`, else the
+  // shortest that is at all (17 digits at most): what a file or a log writes.
+  std::string file_text(double si) const;
 };
 
 class ParamSchema {
