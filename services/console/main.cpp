@@ -246,15 +246,12 @@ class Station {
   // A parameter request, answered by the supervisor: 0 applied, 1 refused, 3 not confirmed, 4
   // cancelled.
   int request(msg::ParamRequest r, std::string* reason) {
-    return send_confirmed(
-        requests_, r, supervisor_, "supervisor", reason,
-        [](const View& v, const follow::WriterId& to, unsigned long long id) {
-          return v.have_supervisor && v.supervisor_writer == to &&
-                         v.supervisor.last_request_id() == id
-                     ? std::optional<Answer>({v.supervisor.last_request_accepted(), true,
-                                              v.supervisor.last_request_reason()})
-                     : std::nullopt;
-        });
+    return send_confirmed(requests_, r, supervisor_, "supervisor", reason,
+                          [](const View& v, const follow::WriterId& to, unsigned long long id) {
+                            return v.have_supervisor && v.supervisor_writer == to
+                                       ? answered(service::answer_of(v.supervisor.ack(), id))
+                                       : std::nullopt;
+                          });
   }
   // A flight command to the flight model (freeze, resume, scenario: a file on its computer or
   // a name in its configs/scenarios/).
@@ -262,14 +259,12 @@ class Station {
     msg::FlightCommand c;
     c.kind(kind);
     c.scenario(scenario);
-    return send_confirmed(
-        flight_, c, phase_, "flight model", reason,
-        [](const View& v, const follow::WriterId& to, unsigned long long id) {
-          return v.have_phase && v.phase_writer == to && v.phase.last_command_id() == id
-                     ? std::optional<Answer>(
-                           {v.phase.last_command_accepted(), true, v.phase.last_command_reason()})
-                     : std::nullopt;
-        });
+    return send_confirmed(flight_, c, phase_, "flight model", reason,
+                          [](const View& v, const follow::WriterId& to, unsigned long long id) {
+                            return v.have_phase && v.phase_writer == to
+                                       ? answered(service::answer_of(v.phase.ack(), id))
+                                       : std::nullopt;
+                          });
   }
   // A motion command to the platform directly: done only when the platform's own state shows
   // it carried it out.
@@ -279,12 +274,8 @@ class Station {
     return send_confirmed(
         motion_, c, platform_, "platform", reason,
         [kind](const View& v, const follow::WriterId& to, unsigned long long id) {
-          if (!v.have_platform || v.platform_writer != to ||
-              v.platform.last_motion_command_id() != id)
-            return std::optional<Answer>();
-          return std::optional<Answer>({v.platform.last_motion_command_accepted(),
-                                        carried_out(kind, v.platform),
-                                        service::text_of(v.platform.last_motion_command_reason())});
+          if (!v.have_platform || v.platform_writer != to) return std::optional<Answer>();
+          return answered(service::answer_of(v.platform.ack(), id), carried_out(kind, v.platform));
         },
         /*resend=*/true);
   }
@@ -298,6 +289,12 @@ class Station {
     bool carried_out;
     std::string reason;
   };
+  // An Ack's answer (service::answer_of), carried out unless the state says otherwise.
+  static std::optional<Answer> answered(const std::optional<service::AckAnswer>& a,
+                                        bool carried_out = true) {
+    if (!a) return std::nullopt;
+    return Answer{a->accepted, carried_out, a->reason};
+  }
   // What the platform's state must show for an accepted motion command to be done: an emergency
   // stop by its latch and a stopping mode, not by its id alone.
   static bool carried_out(msg::MotionCommandKind kind, const msg::PlatformState& p) {

@@ -15,6 +15,7 @@
 #include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/flight_player.hpp"
+#include "motioncue/service/convert.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/text/quote.hpp"
@@ -165,11 +166,9 @@ bool FlightNode::take_commands() {
 }
 
 void FlightNode::answer(unsigned long long id, bool ok, const std::string& why) {
-  phase_.last_command_id(id);
-  phase_.last_command_accepted(ok);
-  phase_.last_command_reason(text::escaped(why, kReasonBytes));  // bounded on the wire too
-  if (!ok)
-    std::printf("%s: command %llu refused: %s\n", kName, id, phase_.last_command_reason().c_str());
+  const std::string reason = text::escaped(why, kReasonBytes);  // bounded on the wire too
+  service::answer(phase_.ack(), id, ok, reason);
+  if (!ok) std::printf("%s: command %llu refused: %s\n", kName, id, reason.c_str());
 }
 
 void FlightNode::carry_out(const msg::FlightCommand& c) {

@@ -306,9 +306,7 @@ bool PlatformNode::apply_motion_commands() {
   for (const Motion& m : mcs_) {
     const stages::MotionAnswer a =
         servo_.motion({m.writer, m.cmd.id(), static_cast<int>(m.cmd.kind())});
-    st_.last_motion_command_id(a.id);
-    st_.last_motion_command_accepted(a.ok);
-    st_.last_motion_command_reason(a.reason);
+    service::answer(st_.ack(), a.id, a.ok, a.reason.data());
     if (a.repeat) continue;  // answered again, not carried out (nor said) again
     say("%s: motion command %llu from %s (says %s): %s%s", kName,
         static_cast<unsigned long long>(a.id), m.sender.data(), m.source.data(),

@@ -172,9 +172,7 @@ bool SupervisorNode::take_requests() {
   bool any = false;
   while (requests_.take(req_)) {
     const supervisor::Result r = answer(req_);
-    st_.last_request_id(req_.id());
-    st_.last_request_accepted(r.accepted);
-    st_.last_request_reason(r.reason);
+    service::answer(st_.ack(), req_.id(), r.accepted, r.reason);
     // The sender by its authenticated identity (--security), and what it says it is.
     std::printf("%s: request %llu from %s (says %s) %s%s\n", kName,
                 static_cast<unsigned long long>(req_.id()),

@@ -17,6 +17,7 @@
 #include "config_files.hpp"
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/platform/motion_base.hpp"
+#include "motioncue/service/convert.hpp"
 #include "suite_fixture.hpp"
 #include "tmux.hpp"
 
@@ -54,8 +55,7 @@ class Spoofer {
  private:
   void answer(const msg::MotionCommand& c) {
     std::lock_guard<std::mutex> lk(m_);
-    st_.last_motion_command_id(c.id());
-    st_.last_motion_command_accepted(true);
+    service::answer(st_.ack(), c.id(), true, "");
     st_.emergency_stop(true);
     st_.mode(static_cast<msg::PlatformMode>(
         c.kind() == msg::MotionCommandKind::ENGAGE ? Mode::kEngaging : Mode::kSettling));
@@ -276,15 +276,16 @@ TEST(Spoofing, HugeAndControlTextFromTheWireIsBoundedAndEscaped) {
   fc.source(nasty);
   flights.write(fc);
   msg::FlightPhase ph;
-  ASSERT_TRUE(eventually([&] { return phase_in.take(ph) && ph.last_command_id() == 8; }));
-  EXPECT_FALSE(ph.last_command_accepted());
-  EXPECT_LE(ph.last_command_reason().size(), 4u * 200 + 40) << "bounded on the wire";
+  ASSERT_TRUE(eventually([&] { return phase_in.take(ph) && ph.ack().id() == 8; }));
+  EXPECT_FALSE(ph.ack().accepted());
+  const std::string reason = service::text_of(ph.ack().reason());
+  EXPECT_LE(reason.size(), 4u * 200 + 40) << "bounded on the wire";
   const auto clean = [](const std::string& text) {
     for (char c : text)
       if ((static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == 0x7f) return false;
     return true;
   };
-  EXPECT_TRUE(clean(ph.last_command_reason())) << ph.last_command_reason();
+  EXPECT_TRUE(clean(reason)) << reason;
   ASSERT_TRUE(platform.wait_for("motion command 7 from", std::chrono::seconds(5)));
   ASSERT_TRUE(flight.wait_for("command 8 refused", std::chrono::seconds(5))) << flight.output();
   for (const Child* c : {&platform, &flight}) {

@@ -352,12 +352,11 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
   Child& platform = s.start_ready("platform", {});
   ins.command(static_cast<msg::MotionCommandKind>(99));
   msg::PlatformState st;
-  ASSERT_TRUE(
-      ins.wait_state([](const msg::PlatformState& x) { return x.last_motion_command_id() == 1; },
-                     std::chrono::seconds(20), &st))
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.ack().id() == 1; },
+                             std::chrono::seconds(20), &st))
       << "no answer";
-  EXPECT_FALSE(st.last_motion_command_accepted());
-  EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "unknown motion command kind 99");
+  EXPECT_FALSE(st.ack().accepted());
+  EXPECT_EQ(service::text_of(st.ack().reason()), "unknown motion command kind 99");
   EXPECT_EQ(st.mode(), msg::PlatformMode::PARKED);  // nothing happened
   EXPECT_TRUE(platform.wait_for(
       "motion command 1 from unauthenticated (says test): refused: unknown motion "
@@ -659,11 +658,10 @@ TEST(Suite, TheLocalStopInputStopsTheBaseAndKeepsItStopped) {
       << platform.output();
   EXPECT_EQ(st.mode(), msg::PlatformMode::SETTLING) << "pressed: settling to park";
   ins.command(msg::MotionCommandKind::ENGAGE);
-  ASSERT_TRUE(
-      ins.wait_state([](const msg::PlatformState& x) { return x.last_motion_command_id() == 1; },
-                     std::chrono::seconds(10), &st));
-  EXPECT_FALSE(st.last_motion_command_accepted());
-  EXPECT_EQ(service::text_of(st.last_motion_command_reason()), "the local stop input is active");
+  ASSERT_TRUE(ins.wait_state([](const msg::PlatformState& x) { return x.ack().id() == 1; },
+                             std::chrono::seconds(10), &st));
+  EXPECT_FALSE(st.ack().accepted());
+  EXPECT_EQ(service::text_of(st.ack().reason()), "the local stop input is active");
   ASSERT_TRUE(ins.wait_state(
       [](const msg::PlatformState& x) { return x.mode() == msg::PlatformMode::PARKED; },
       std::chrono::seconds(20)))

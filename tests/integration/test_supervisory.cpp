@@ -18,6 +18,7 @@
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/math/frames.hpp"
+#include "motioncue/service/convert.hpp"
 #include "motioncue/washout/param_schema.hpp"
 #include "suite_fixture.hpp"
 #include "tmux.hpp"
@@ -391,7 +392,7 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   ASSERT_TRUE(eventually([&] { return requests.matched() >= 1 && targets_out.matched() >= 1; }));
   msg::SupervisorStatus sup;
   const auto answer = [&](unsigned long long id) {
-    return eventually([&] { return sup_in.take(sup) && sup.last_request_id() == id; });
+    return eventually([&] { return sup_in.take(sup) && sup.ack().id() == id; });
   };
   msg::ParamRequest r;
   r.id(1);
@@ -401,8 +402,8 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   r.source("test");
   requests.write(r);
   ASSERT_TRUE(answer(1));
-  EXPECT_FALSE(sup.last_request_accepted());
-  EXPECT_EQ(sup.last_request_reason(),
+  EXPECT_FALSE(sup.ack().accepted());
+  EXPECT_EQ(service::text_of(sup.ack().reason()),
             "unknown parameter 'pppppppppppppppppppppppppppppppppppppppp...' (1000000 bytes)");
   r.id(2);
   r.kind(msg::ParamRequestKind::SET_ALL);
@@ -411,8 +412,8 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   r.params(valid.params());
   requests.write(r);
   ASSERT_TRUE(answer(2));
-  EXPECT_FALSE(sup.last_request_accepted());
-  EXPECT_EQ(sup.last_request_reason(),
+  EXPECT_FALSE(sup.ack().accepted());
+  EXPECT_EQ(service::text_of(sup.ack().reason()),
             "set name 'ssssssssssssssssssssssssssssssssssssssss...' (100000 bytes) is not 1 to 64 "
             "printable characters");
   r.id(3);
@@ -420,14 +421,15 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   r.source(std::string(100'000, 'x'));
   requests.write(r);
   ASSERT_TRUE(answer(3));
-  EXPECT_FALSE(sup.last_request_accepted());
-  EXPECT_LT(sup.last_request_reason().size(), 120u) << sup.last_request_reason().size();
+  EXPECT_FALSE(sup.ack().accepted());
+  EXPECT_LT(service::text_of(sup.ack().reason()).size(), 120u)
+      << service::text_of(sup.ack().reason()).size();
   EXPECT_EQ(sup.active_set(), "AW4G");
   r.id(4);
   r.source("test");
   requests.write(r);       // the same, well named: applied (the requests above were not refused for
   ASSERT_TRUE(answer(4));  // their content)
-  EXPECT_TRUE(sup.last_request_accepted()) << sup.last_request_reason();
+  EXPECT_TRUE(sup.ack().accepted()) << service::text_of(sup.ack().reason());
 
   msg::ParamTargets bad = valid;
   bad.revision(valid.revision() + 100);

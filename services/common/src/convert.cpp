@@ -10,6 +10,17 @@
 
 namespace motioncue::service {
 
+void answer(msg::Ack& ack, unsigned long long id, bool accepted, std::string_view reason) {
+  ack.id(id);
+  ack.accepted(accepted);
+  set_text(ack.reason(), accepted ? std::string_view() : reason);
+}
+
+std::optional<AckAnswer> answer_of(const msg::Ack& ack, unsigned long long id) {
+  if (ack.id() != id) return std::nullopt;
+  return AckAnswer{ack.accepted(), text_of(ack.reason())};
+}
+
 void derive_header(msg::Header& h, const msg::Header& from, unsigned long long seq) {
   h.seq(seq);
   h.sample_time_s(from.sample_time_s());

@@ -70,11 +70,31 @@ TEST(Text, EveryMotionBaseReasonFitsThePlatformState) {
   ASSERT_GE(reasons.size(), 5u);
   for (const auto& r : reasons) {
     ASSERT_FALSE(r.empty());
-    set_text(st.last_motion_command_reason(), r);
-    EXPECT_EQ(text_of(st.last_motion_command_reason()), r);
+    answer(st.ack(), 7, false, r);
+    const auto a = answer_of(st.ack(), 7);
+    ASSERT_TRUE(a.has_value());
+    EXPECT_FALSE(a->accepted);
+    EXPECT_EQ(a->reason, r);
     set_text(st.fault(), r);
     EXPECT_EQ(text_of(st.fault()), r);
   }
+}
+
+// The one acknowledgement convention: an Ack answers only the command whose id it shows; an
+// accepted command carries no reason; a long reason is cut to fit, never past the array.
+TEST(Convert, AnAckAnswersItsOwnCommandOnly) {
+  msg::Ack ack;
+  EXPECT_FALSE(answer_of(ack, 1).has_value()) << "no answer yet";
+  answer(ack, 1, false, "the local stop input is active");
+  EXPECT_FALSE(answer_of(ack, 2).has_value());
+  ASSERT_TRUE(answer_of(ack, 1).has_value());
+  EXPECT_EQ(answer_of(ack, 1)->reason, "the local stop input is active");
+  answer(ack, 2, true, "ignored when accepted");
+  EXPECT_FALSE(answer_of(ack, 1).has_value());
+  EXPECT_TRUE(answer_of(ack, 2)->accepted);
+  EXPECT_EQ(answer_of(ack, 2)->reason, "");
+  answer(ack, 3, false, std::string(10'000, 'r'));
+  EXPECT_EQ(answer_of(ack, 3)->reason, std::string(ack.reason().size() - 1, 'r'));
 }
 
 // The cost order on the wire: each of the washout's there and back; a number the IDL does not

@@ -35,6 +35,17 @@ std::string text_of(const std::array<char, N>& src) {
       src.data(), static_cast<std::size_t>(std::find(src.begin(), src.end(), '\0') - src.begin()));
 }
 
+// The answer to command `id` into a state's Ack (Header.idl): the reason cut to fit, empty when
+// accepted. Reasons quote any outside text they hold (text::quoted, text::escaped). What a sender
+// reads back: answer_of().
+void answer(msg::Ack& ack, unsigned long long id, bool accepted, std::string_view reason);
+struct AckAnswer {
+  bool accepted;
+  std::string reason;
+};
+// The Ack's answer to command `id`, if it answers that one.
+std::optional<AckAnswer> answer_of(const msg::Ack& ack, unsigned long long id);
+
 // Header of a sample derived from `from` (same sample time and origin), stamped now.
 void derive_header(msg::Header& h, const msg::Header& from, unsigned long long seq);
 
