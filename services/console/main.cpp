@@ -661,10 +661,11 @@ int do_set(Station& st, const std::string& typed, const std::string& text, std::
   }
   st.poll();
   const auto before = value_of(st.view().targets.params(), s.name);
+  msg::SetOne one;
+  one.name(s.name);
+  one.value(s.from_file(*value));  // SI on the wire
   msg::ParamRequest r;
-  r.kind(msg::ParamRequestKind::SET_ONE);
-  r.name(s.name);
-  r.value(s.from_file(*value));  // SI on the wire
+  r.change().set_one(one);
   std::string reason;
   const int rc = st.request(r, &reason);
   if (rc == 0) {
@@ -691,11 +692,12 @@ int do_load(Station& st, const std::string& path, std::ostream& out) {
     out << "refused: " << e.what() << "\n";
     return 1;
   }
+  msg::SetAll all;
+  all.set_name(f.configuration);
+  all.cost_order(service::wire_cost_order(f.params.cost_order));
+  service::fill_params(all.params(), f.params);  // SI, as the set file's values give it
   msg::ParamRequest r;
-  r.kind(msg::ParamRequestKind::SET_ALL);
-  r.set_name(f.configuration);
-  r.cost_order(service::wire_cost_order(f.params.cost_order));
-  service::fill_params(r.params(), f.params);  // SI, as the set file's values give it
+  r.change().set_all(std::move(all));
   std::string reason;
   const int rc = st.request(r, &reason);
   out << (rc == 0 ? "applied: set " + f.configuration + " from " + path
@@ -787,9 +789,10 @@ void describe(const View& v, const washout::ParamSpec& s, std::ostream& out) {
 // Another pilot's profile (configs/pilots/NAME.yaml on the supervisor's computer): its set and
 // schedule, ramped in like any change.
 int do_pilot(Station& st, const std::string& name, std::ostream& out) {
+  msg::SelectPilot pilot;
+  pilot.pilot(name);
   msg::ParamRequest r;
-  r.kind(msg::ParamRequestKind::SELECT_PILOT);
-  r.name(name);
+  r.change().select_pilot(pilot);
   std::string reason;
   const int rc = st.request(r, &reason);
   out << (rc == 0 ? "pilot " + name + " selected: the set ramps in" : answer_prefix(rc) + reason)

@@ -33,7 +33,7 @@ std::int64_t wall_ns() {
 }
 
 // A whole set from a request (SI, as every value on the wire).
-bool set_from_request(const msg::ParamRequest& r, supervisor::NamedSet& out, std::string* why) {
+bool set_from_request(const msg::SetAll& r, supervisor::NamedSet& out, std::string* why) {
   out.name = r.set_name();
   return service::plain_name("set name", r.set_name(), why) &&
          service::params_from(r.params(), r.cost_order(), out.params, why);
@@ -150,19 +150,20 @@ supervisor::Result SupervisorNode::answer(msg::ParamRequest& req) {
     req.source("?");
     return {false, bad};  // nothing it says is echoed whole
   }
-  switch (req.kind()) {
+  const msg::ParamChange& change = req.change();
+  switch (change._d()) {
     case msg::ParamRequestKind::SET_ONE:
-      return sup_.set_one(req.name(), req.value(), origin());
+      return sup_.set_one(change.set_one().name(), change.set_one().value(), origin());
     case msg::ParamRequestKind::SELECT_PILOT:
-      return select_pilot(req.name(), origin());
+      return select_pilot(change.select_pilot().pilot(), origin());
     case msg::ParamRequestKind::SET_ALL: {
       supervisor::NamedSet set;
       std::string why;
-      return set_from_request(req, set, &why) ? sup_.set_all(set, origin())
-                                              : supervisor::Result{false, why};
+      return set_from_request(change.set_all(), set, &why) ? sup_.set_all(set, origin())
+                                                           : supervisor::Result{false, why};
     }
     default:
-      return {false, "unknown request kind " + std::to_string(static_cast<unsigned>(req.kind()))};
+      return {false, "unknown request kind " + std::to_string(static_cast<unsigned>(change._d()))};
   }
 }
 

@@ -66,11 +66,12 @@ class Intruder {
     m.kind(msg::MotionCommandKind::EMERGENCY_STOP);
     m.source("motioncue-console");
     stop_.write(m);
+    msg::SetOne one;
+    one.name("surge.K");
+    one.value(0.1);
     msg::ParamRequest r;
     r.id(id_);
-    r.kind(msg::ParamRequestKind::SET_ONE);
-    r.name("surge.K");
-    r.value(0.1);
+    r.change().set_one(one);
     request_.write(r);
     msg::FlightCommand f;
     f.id(id_);

@@ -394,22 +394,24 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
   const auto answer = [&](unsigned long long id) {
     return eventually([&] { return sup_in.take(sup) && sup.ack().id() == id; });
   };
+  msg::SetOne one;
+  one.name(std::string(1'000'000, 'p'));
+  one.value(1);
   msg::ParamRequest r;
   r.id(1);
-  r.kind(msg::ParamRequestKind::SET_ONE);
-  r.name(std::string(1'000'000, 'p'));
-  r.value(1);
+  r.change().set_one(one);
   r.source("test");
   requests.write(r);
   ASSERT_TRUE(answer(1));
   EXPECT_FALSE(sup.ack().accepted());
   EXPECT_EQ(service::text_of(sup.ack().reason()),
             "unknown parameter 'pppppppppppppppppppppppppppppppppppppppp...' (1000000 bytes)");
+  msg::SetAll all;
+  all.set_name(std::string(100'000, 's'));
+  all.cost_order(valid.cost_order());
+  all.params(valid.params());
   r.id(2);
-  r.kind(msg::ParamRequestKind::SET_ALL);
-  r.set_name(std::string(100'000, 's'));
-  r.cost_order(valid.cost_order());
-  r.params(valid.params());
+  r.change().set_all(all);
   requests.write(r);
   ASSERT_TRUE(answer(2));
   EXPECT_FALSE(sup.ack().accepted());
@@ -417,7 +419,7 @@ TEST(Supervisor, HugeNamesFromAForeignWriterAreRefusedAndQuotedInPart) {
             "set name 'ssssssssssssssssssssssssssssssssssssssss...' (100000 bytes) is not 1 to 64 "
             "printable characters");
   r.id(3);
-  r.set_name("AW4G-copy");
+  r.change().set_all().set_name("AW4G-copy");
   r.source(std::string(100'000, 'x'));
   requests.write(r);
   ASSERT_TRUE(answer(3));
