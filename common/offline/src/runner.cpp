@@ -1,6 +1,7 @@
 #include "motioncue/offline/runner.hpp"
 
 #include "motioncue/offline/csv.hpp"
+#include "motioncue/offline/csv_columns.hpp"
 #include "motioncue/stages/actuator_stage.hpp"
 #include "motioncue/stages/platform_servo.hpp"
 #include "motioncue/stages/washout_stage.hpp"
@@ -12,20 +13,54 @@
 
 namespace motioncue::offline {
 
-std::vector<std::string> output_columns(bool with_actuators, bool with_base) {
-  std::vector<std::string> c{"t",    "fx",    "fy",  "fz",  "p",   "q",   "r",  "sx", "sy", "sz",
-                             "roll", "pitch", "yaw", "fpx", "fpy", "fpz", "wx", "wy", "wz"};
+namespace {
+
+// What one row of the offline runner's output is made of: the sample and each stage's output
+// (the actuators' and the base's when they run).
+struct OutputRow {
+  const AircraftSample* sample;
+  const washout::WashoutOutput* washout;
+  const platform::ActuatorOutput* actuators;
+  const platform::BaseStatus* base;
+};
+
+CsvColumns<OutputRow> columns_of(bool with_actuators, bool with_base) {
+  using R = OutputRow;
+  std::vector<std::string> adaptive;
   for (const char* pair : {"x", "y", "z"})
-    for (int i = 1; i <= 4; ++i) c.push_back(std::string("P_") + pair + std::to_string(i));
+    for (int i = 1; i <= 4; ++i) adaptive.push_back(std::string("P_") + pair + std::to_string(i));
+  CsvColumns<R> c;
+  c.add("t", [](const R& r, std::size_t) { return r.sample->t; })
+      .add_each({"fx", "fy", "fz"}, [](const R& r, std::size_t i) { return r.sample->f[i]; })
+      .add_each({"p", "q", "r"}, [](const R& r, std::size_t i) { return r.sample->w[i]; })
+      .add_each({"sx", "sy", "sz"}, [](const R& r, std::size_t i) { return r.washout->S[i]; })
+      .add_each({"roll", "pitch", "yaw"},
+                [](const R& r, std::size_t i) { return r.washout->beta[i]; })
+      .add_each({"fpx", "fpy", "fpz"}, [](const R& r, std::size_t i) { return r.washout->f_p[i]; })
+      .add_each({"wx", "wy", "wz"}, [](const R& r, std::size_t i) { return r.washout->w_S[i]; })
+      .add_each(adaptive, [](const R& r, std::size_t i) { return r.washout->P[i / 4][i % 4]; });
   if (with_actuators) {
-    for (int i = 1; i <= 6; ++i) c.push_back("l" + std::to_string(i));
-    c.push_back("limited");
+    c.add_each("l", 6, [](const R& r, std::size_t i) { return r.actuators->command.length[i]; })
+        .add(
+            "limited",
+            [](const R& r, std::size_t) {
+              return static_cast<double>(r.actuators->command.limited());
+            },
+            CsvKind::kWhole);
   }
   if (with_base) {
-    for (int i = 1; i <= 6; ++i) c.push_back("m" + std::to_string(i));
-    c.push_back("mode");
+    c.add_each("m", 6, [](const R& r, std::size_t i) { return r.base->feedback.length[i]; })
+        .add(
+            "mode", [](const R& r, std::size_t) { return static_cast<double>(r.base->mode); },
+            CsvKind::kWhole);
   }
   return c;
+}
+
+}  // namespace
+
+std::vector<std::string> output_columns(bool with_actuators, bool with_base) {
+  return columns_of(with_actuators, with_base).names();
 }
 
 namespace {
@@ -78,17 +113,6 @@ class OfflineBase {
   std::uint64_t ticks_ = 0;
 };
 
-// One row's washout values: the sample, S, beta, f_p, w_S and the P's.
-void write_washout(CsvWriter& csv, const AircraftSample& s, const washout::WashoutOutput& o) {
-  csv.value(s.t);
-  for (int i = 0; i < 3; ++i) csv.value(s.f[i]);
-  for (int i = 0; i < 3; ++i) csv.value(s.w[i]);
-  for (const Vec3* v : {&o.S, &o.beta, &o.f_p, &o.w_S})
-    for (int i = 0; i < 3; ++i) csv.value((*v)[i]);
-  for (const auto& P : o.P)
-    for (double p : P) csv.value(p);
-}
-
 }  // namespace
 
 RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
@@ -113,7 +137,8 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
     sum.preroll_ticks = base->engage();
   }
   CsvWriter csv(out_path);
-  csv.header(output_columns(geometry != nullptr, opt.base));
+  const CsvColumns<OutputRow> columns = columns_of(geometry != nullptr, opt.base);
+  columns.header(csv);
   for (const AircraftSample& s : track.samples) {
     const auto step = washout.step(s.t, 0, {s.f, s.w});
     if (step == stages::WashoutStage::Step::kNotAfter) {  // as the service: no pose
@@ -125,21 +150,18 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
     ++sum.steps;
     sum.max_abs_S = sum.max_abs_S.cwiseMax(o.S.cwiseAbs());
     sum.max_abs_beta = sum.max_abs_beta.cwiseMax(o.beta.cwiseAbs());
-    write_washout(csv, s, o);
+    OutputRow row{&s, &o, nullptr, nullptr};
     if (actuators) {
-      const platform::ActuatorOutput* a = actuators->step(s.t, 0, {o.S, o.beta}, washout.fault());
-      if (a == nullptr)
+      row.actuators = actuators->step(s.t, 0, {o.S, o.beta}, washout.fault());
+      if (row.actuators == nullptr)
         throw std::logic_error("the actuator stage refused a pose the washout made");
-      for (double l : a->command.length) csv.value(l);
-      csv.value(static_cast<unsigned>(a->command.limited()));
-      if (a->command.limited() != 0) ++sum.limited_steps;
+      if (row.actuators->command.limited() != 0) ++sum.limited_steps;
       if (base) {
-        const platform::BaseStatus& b = base->follow({a->command.length, s.t, a->command.fault, 0});
-        for (double m : b.feedback.length) csv.value(m);
-        csv.value(static_cast<unsigned>(b.mode));
+        const platform::ActuatorCommand& cmd = row.actuators->command;
+        row.base = &base->follow({cmd.length, s.t, cmd.fault, 0});
       }
     }
-    csv.end_row();
+    columns.write(csv, row);
   }
   csv.close();
   if (actuators) sum.hard_clips = actuators->hard_clips();

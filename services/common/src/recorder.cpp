@@ -8,74 +8,163 @@
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
-#include "motioncue/offline/csv.hpp"
+#include "motioncue/offline/csv_columns.hpp"
 
 namespace motioncue::service {
 
 namespace {
 
-template <std::size_t N>
-void values(offline::CsvWriter& w, const std::array<double, N>& a) {
-  for (double v : a) w.value(v);
+using offline::CsvColumns;
+constexpr auto kWhole = offline::CsvKind::kWhole;
+
+template <typename T>
+double as_real(T v) {
+  return static_cast<double>(v);
 }
 
-void header(offline::CsvWriter& w, const msg::Header& h) {
-  w.value(static_cast<double>(h.seq()));
-  w.value(h.sample_time_s());
-  w.value(static_cast<double>(h.origin_stamp_ns()));
-  w.value(static_cast<double>(h.stamp_ns()));
-}
-
-std::vector<std::string> cols(std::vector<std::string> c) {
-  c.insert(c.begin(), {"seq", "t", "origin_ns", "stamp_ns"});
+// Every file's first columns: the sample's header.
+template <typename T>
+CsvColumns<T> stamped() {
+  CsvColumns<T> c;
+  c.add("seq", [](const T& s, std::size_t) { return as_real(s.header().seq()); })
+      .add("t", [](const T& s, std::size_t) { return s.header().sample_time_s(); })
+      .add("origin_ns",
+           [](const T& s, std::size_t) { return as_real(s.header().origin_stamp_ns()); })
+      .add("stamp_ns", [](const T& s, std::size_t) { return as_real(s.header().stamp_ns()); });
   return c;
 }
+
+CsvColumns<msg::AircraftMotion> motion_columns() {
+  using M = msg::AircraftMotion;
+  auto c = stamped<M>();
+  c.add_each({"fx", "fy", "fz"}, [](const M& m, std::size_t i) { return m.specific_force()[i]; })
+      .add_each({"p", "q", "r"}, [](const M& m, std::size_t i) { return m.body_rate()[i]; })
+      .add("airspeed", [](const M& m, std::size_t) { return m.airspeed_mps(); })
+      .add("altitude", [](const M& m, std::size_t) { return m.altitude_m(); })
+      .add_each({"roll", "pitch", "heading"},
+                [](const M& m, std::size_t i) { return m.attitude()[i]; });
+  return c;
+}
+
+CsvColumns<msg::PlatformPose> pose_columns() {
+  using P = msg::PlatformPose;
+  std::vector<std::string> adaptive;
+  for (const char* a : {"x", "y", "z"})
+    for (int i = 1; i <= 4; ++i) adaptive.push_back(std::string("P_") + a + std::to_string(i));
+  auto c = stamped<P>();
+  c.add_each({"sx", "sy", "sz"}, [](const P& p, std::size_t i) { return p.position()[i]; })
+      .add_each({"roll", "pitch", "yaw"}, [](const P& p, std::size_t i) { return p.attitude()[i]; })
+      .add_each({"fpx", "fpy", "fpz"}, [](const P& p, std::size_t i) { return p.pilot_force()[i]; })
+      .add_each({"wx", "wy", "wz"}, [](const P& p, std::size_t i) { return p.body_rate()[i]; })
+      .add_each(adaptive, [](const P& p, std::size_t i) { return p.adaptive_p()[i]; })
+      .add("rejected", [](const P& p, std::size_t) { return as_real(p.rejected_samples()); });
+  return c;
+}
+
+CsvColumns<msg::ActuatorCommand> command_columns() {
+  using C = msg::ActuatorCommand;
+  auto c = stamped<C>();
+  c.add_each("l", 6, [](const C& a, std::size_t i) { return a.length()[i]; })
+      .add(
+          "limited",
+          [](const C& a, std::size_t) {
+            return as_real(a.soft_mask() | a.rate_mask() | a.hard_mask());
+          },
+          kWhole)
+      .add(
+          "hard_mask", [](const C& a, std::size_t) { return as_real(a.hard_mask()); }, kWhole)
+      .add(
+          "fault", [](const C& a, std::size_t) { return as_real(a.fault()); }, kWhole)
+      .add("hard_clips", [](const C& a, std::size_t) { return as_real(a.hard_clips()); });
+  return c;
+}
+
+CsvColumns<msg::PlatformState> state_columns() {
+  using S = msg::PlatformState;
+  auto c = stamped<S>();
+  c.add("tick", [](const S& s, std::size_t) { return as_real(s.tick()); })
+      .add(
+          "mode", [](const S& s, std::size_t) { return as_real(s.mode()); }, kWhole)
+      .add_each("m", 6, [](const S& s, std::size_t i) { return s.measured()[i]; })
+      .add_each({"x", "y", "z"}, [](const S& s, std::size_t i) { return s.position()[i]; })
+      .add_each({"roll", "pitch", "yaw"}, [](const S& s, std::size_t i) { return s.attitude()[i]; })
+      .add("faults", [](const S& s, std::size_t) { return as_real(s.faults()); })
+      .add("commands_received",
+           [](const S& s, std::size_t) { return as_real(s.commands_received()); })
+      .add("command_seq", [](const S& s, std::size_t) { return as_real(s.command_seq()); })
+      .add("command_latency_ns",
+           [](const S& s, std::size_t) { return as_real(s.command_latency_ns()); })
+      .add("taken", [](const S& s, std::size_t) { return as_real(s.taken_count()); })
+      .add("setpoint_clips", [](const S& s, std::size_t) { return as_real(s.setpoint_clips()); })
+      .add("brake_overrides", [](const S& s, std::size_t) { return as_real(s.brake_overrides()); });
+  return c;
+}
+
+CsvColumns<msg::FlightPhase> phase_columns() {
+  using F = msg::FlightPhase;
+  auto c = stamped<F>();
+  c.add(
+       "on_ground", [](const F& f, std::size_t) { return as_real(f.on_ground()); }, kWhole)
+      .add(
+          "touchdown", [](const F& f, std::size_t) { return as_real(f.touchdown()); }, kWhole)
+      .add("turbulence", [](const F& f, std::size_t) { return f.turbulence_level(); })
+      .add(
+          "frozen", [](const F& f, std::size_t) { return as_real(f.frozen()); }, kWhole);
+  return c;
+}
+
+CsvColumns<msg::ParamStatus> status_columns() {
+  using P = msg::ParamStatus;
+  auto c = stamped<P>();
+  c.add("target_revision", [](const P& p, std::size_t) { return as_real(p.target_revision()); })
+      .add(
+          "rate_limiting", [](const P& p, std::size_t) { return as_real(p.rate_limiting()); },
+          kWhole)
+      .add(
+          "limited_count", [](const P& p, std::size_t) { return as_real(p.limited().size()); },
+          kWhole);
+  return c;
+}
+
+// A topic's reader, its file and the file's columns.
+template <typename T, typename PubSub>
+struct Recording {
+  Recording(bus::Participant& p, const char* topic, const std::string& profile,
+            const std::string& path, CsvColumns<T> cols)
+      : reader(p, topic, profile), csv(path), columns(std::move(cols)) {
+    columns.header(csv);
+  }
+  // The next sample, written as a row.
+  bool take(T& sample) {
+    if (!reader.take(sample)) return false;
+    columns.write(csv, sample);
+    return true;
+  }
+  bus::Reader<T, PubSub> reader;
+  offline::CsvWriter csv;
+  CsvColumns<T> columns;
+};
 
 }  // namespace
 
 struct Recorder::Impl {
   Impl(bus::Participant& p, const std::string& dir)
-      : motion(p, bus::topic::kAircraftMotion, p.stream_profile()),
-        pose(p, bus::topic::kPlatformPose, p.stream_profile()),
-        command(p, bus::topic::kActuatorCommand, p.stream_profile()),
-        state(p, bus::topic::kPlatformState, p.stream_profile()),
-        phase(p, bus::topic::kFlightPhase, "state"),
-        status(p, bus::topic::kParamStatus, "state"),
-        motion_csv(dir + "/aircraft_motion.csv"),
-        pose_csv(dir + "/platform_pose.csv"),
-        command_csv(dir + "/actuator_command.csv"),
-        state_csv(dir + "/platform_state.csv"),
-        phase_csv(dir + "/flight_phase.csv"),
-        status_csv(dir + "/param_status.csv") {
-    motion_csv.header(cols(
-        {"fx", "fy", "fz", "p", "q", "r", "airspeed", "altitude", "roll", "pitch", "heading"}));
-    std::vector<std::string> pc{"sx",  "sy",  "sz",  "roll", "pitch", "yaw",
-                                "fpx", "fpy", "fpz", "wx",   "wy",    "wz"};
-    for (const char* a : {"x", "y", "z"})
-      for (int i = 1; i <= 4; ++i) pc.push_back(std::string("P_") + a + std::to_string(i));
-    pc.push_back("rejected");
-    pose_csv.header(cols(pc));
-    std::vector<std::string> cc;
-    for (int i = 1; i <= 6; ++i) cc.push_back("l" + std::to_string(i));
-    for (const char* c : {"limited", "hard_mask", "fault", "hard_clips"}) cc.push_back(c);
-    command_csv.header(cols(cc));
-    std::vector<std::string> sc{"tick", "mode"};
-    for (int i = 1; i <= 6; ++i) sc.push_back("m" + std::to_string(i));
-    for (const char* c :
-         {"x", "y", "z", "roll", "pitch", "yaw", "faults", "commands_received", "command_seq",
-          "command_latency_ns", "taken", "setpoint_clips", "brake_overrides"})
-      sc.push_back(c);
-    state_csv.header(cols(sc));
-    phase_csv.header(cols({"on_ground", "touchdown", "turbulence", "frozen"}));
-    status_csv.header(cols({"target_revision", "rate_limiting", "limited_count"}));
-  }
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion;
-  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose;
-  bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> command;
-  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state;
-  bus::Reader<msg::FlightPhase, msg::FlightPhasePubSubType> phase;
-  bus::Reader<msg::ParamStatus, msg::ParamStatusPubSubType> status;
-  offline::CsvWriter motion_csv, pose_csv, command_csv, state_csv, phase_csv, status_csv;
+      : motion(p, bus::topic::kAircraftMotion, p.stream_profile(), dir + "/aircraft_motion.csv",
+               motion_columns()),
+        pose(p, bus::topic::kPlatformPose, p.stream_profile(), dir + "/platform_pose.csv",
+             pose_columns()),
+        command(p, bus::topic::kActuatorCommand, p.stream_profile(), dir + "/actuator_command.csv",
+                command_columns()),
+        state(p, bus::topic::kPlatformState, p.stream_profile(), dir + "/platform_state.csv",
+              state_columns()),
+        phase(p, bus::topic::kFlightPhase, "state", dir + "/flight_phase.csv", phase_columns()),
+        status(p, bus::topic::kParamStatus, "state", dir + "/param_status.csv", status_columns()) {}
+  Recording<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion;
+  Recording<msg::PlatformPose, msg::PlatformPosePubSubType> pose;
+  Recording<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> command;
+  Recording<msg::PlatformState, msg::PlatformStatePubSubType> state;
+  Recording<msg::FlightPhase, msg::FlightPhasePubSubType> phase;
+  Recording<msg::ParamStatus, msg::ParamStatusPubSubType> status;
 };
 
 Recorder::Recorder(bus::Participant& part, const std::string& out_dir) {
@@ -86,12 +175,12 @@ Recorder::Recorder(bus::Participant& part, const std::string& out_dir) {
 Recorder::~Recorder() = default;
 
 int Recorder::matched_writers() const {
-  return impl_->motion.matched() + impl_->pose.matched() + impl_->command.matched() +
-         impl_->state.matched();
+  return impl_->motion.reader.matched() + impl_->pose.reader.matched() +
+         impl_->command.reader.matched() + impl_->state.reader.matched();
 }
 
 bool Recorder::wait(std::chrono::nanoseconds timeout) {
-  return impl_->motion.wait(timeout);
+  return impl_->motion.reader.wait(timeout);
 }
 
 std::size_t Recorder::take_motion() {
@@ -99,13 +188,6 @@ std::size_t Recorder::take_motion() {
   msg::AircraftMotion m;
   std::size_t n = 0;
   while (r.motion.take(m)) {
-    header(r.motion_csv, m.header());
-    values(r.motion_csv, m.specific_force());
-    values(r.motion_csv, m.body_rate());
-    r.motion_csv.value(m.airspeed_mps());
-    r.motion_csv.value(m.altitude_m());
-    values(r.motion_csv, m.attitude());
-    r.motion_csv.end_row();
     stats_.t = m.header().sample_time_s();
     stats_.altitude = m.altitude_m();
     stats_.airspeed = m.airspeed_mps();
@@ -120,14 +202,6 @@ std::size_t Recorder::take_poses() {
   msg::PlatformPose p;
   std::size_t n = 0;
   while (r.pose.take(p)) {
-    header(r.pose_csv, p.header());
-    values(r.pose_csv, p.position());
-    values(r.pose_csv, p.attitude());
-    values(r.pose_csv, p.pilot_force());
-    values(r.pose_csv, p.body_rate());
-    values(r.pose_csv, p.adaptive_p());
-    r.pose_csv.value(static_cast<double>(p.rejected_samples()));
-    r.pose_csv.end_row();
     for (std::size_t i = 0; i < 3; ++i) {
       stats_.pose[i] = p.position()[i];
       stats_.pose[3 + i] = p.attitude()[i];
@@ -145,13 +219,6 @@ std::size_t Recorder::take_commands() {
   msg::ActuatorCommand c;
   std::size_t n = 0;
   while (r.command.take(c)) {
-    header(r.command_csv, c.header());
-    values(r.command_csv, c.length());
-    r.command_csv.value(static_cast<unsigned>(c.soft_mask() | c.rate_mask() | c.hard_mask()));
-    r.command_csv.value(static_cast<unsigned>(c.hard_mask()));
-    r.command_csv.value(static_cast<unsigned>(c.fault()));
-    r.command_csv.value(static_cast<double>(c.hard_clips()));
-    r.command_csv.end_row();
     if ((c.soft_mask() | c.rate_mask() | c.hard_mask()) != 0) ++stats_.limited_commands;
     stats_.hard_clips = c.hard_clips();
     ++n;
@@ -164,20 +231,6 @@ void Recorder::take_states() {
   Impl& r = *impl_;
   msg::PlatformState s;
   while (r.state.take(s)) {
-    header(r.state_csv, s.header());
-    r.state_csv.value(static_cast<double>(s.tick()));
-    r.state_csv.value(static_cast<unsigned>(s.mode()));
-    values(r.state_csv, s.measured());
-    values(r.state_csv, s.position());
-    values(r.state_csv, s.attitude());
-    r.state_csv.value(static_cast<double>(s.faults()));
-    r.state_csv.value(static_cast<double>(s.commands_received()));
-    r.state_csv.value(static_cast<double>(s.command_seq()));
-    r.state_csv.value(static_cast<double>(s.command_latency_ns()));
-    r.state_csv.value(static_cast<double>(s.taken_count()));
-    r.state_csv.value(static_cast<double>(s.setpoint_clips()));
-    r.state_csv.value(static_cast<double>(s.brake_overrides()));
-    r.state_csv.end_row();
     stats_.mode = static_cast<int>(s.mode());
     for (std::size_t i = 0; i < 3; ++i) {
       stats_.achieved[i] = s.position()[i];
@@ -196,12 +249,6 @@ void Recorder::take_phases() {
   Impl& r = *impl_;
   msg::FlightPhase f;
   while (r.phase.take(f)) {
-    header(r.phase_csv, f.header());
-    r.phase_csv.value(static_cast<unsigned>(f.on_ground()));
-    r.phase_csv.value(static_cast<unsigned>(f.touchdown()));
-    r.phase_csv.value(f.turbulence_level());
-    r.phase_csv.value(static_cast<unsigned>(f.frozen()));
-    r.phase_csv.end_row();
     stats_.scenario_left = f.scenario_left_s();
     stats_.frozen = f.frozen();
     ++counts_.phase;
@@ -212,11 +259,6 @@ void Recorder::take_status() {
   Impl& r = *impl_;
   msg::ParamStatus ps;
   while (r.status.take(ps)) {
-    header(r.status_csv, ps.header());
-    r.status_csv.value(static_cast<double>(ps.target_revision()));
-    r.status_csv.value(static_cast<unsigned>(ps.rate_limiting()));
-    r.status_csv.value(static_cast<unsigned>(ps.limited().size()));
-    r.status_csv.end_row();
     ++counts_.param_status;
   }
 }
@@ -232,13 +274,14 @@ std::size_t Recorder::poll() {
 
 bool Recorder::chain_matched() const {
   const Impl& r = *impl_;
-  return r.pose.matched() > 0 && r.command.matched() > 0 && r.state.matched() > 0;
+  return r.pose.reader.matched() > 0 && r.command.reader.matched() > 0 &&
+         r.state.reader.matched() > 0;
 }
 
 void Recorder::close() {
   Impl& r = *impl_;
   for (auto* w :
-       {&r.motion_csv, &r.pose_csv, &r.command_csv, &r.state_csv, &r.phase_csv, &r.status_csv})
+       {&r.motion.csv, &r.pose.csv, &r.command.csv, &r.state.csv, &r.phase.csv, &r.status.csv})
     w->close();
 }
 
