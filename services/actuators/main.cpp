@@ -45,6 +45,7 @@ int run(cli::Args& args) {
         if (o == nullptr) return;  // never step backwards
         if (o->command.limited() != 0) ++limited;
         service::fill_command(cmd, *o, stage.hard_clips());
+        cmd.deadline_misses(pose_in.deadline_misses());  // its members exist before any call
         service::derive_header(cmd.header(), pose.header(), ++seq);
         cmd_out.write(cmd);
       });

@@ -350,6 +350,7 @@ const platform::BaseStatus& PlatformNode::step_base(std::int64_t now) {
 void PlatformNode::publish_state(const platform::BaseStatus& bs) {
   last_state_tick_ = servo_.tick();
   service::fill_state(st_, bs, servo_.base().achieved_pose());
+  st_.overruns(overruns_);
   st_.local_stop(servo_.stop_pressed());
   st_.foreign_commands(foreign_.load(std::memory_order_relaxed));
   st_.out_of_sequence_commands(out_of_sequence_.load(std::memory_order_relaxed));

@@ -23,15 +23,6 @@ namespace {
 
 constexpr const char* kName = "motioncue-suite";
 
-std::string last_line_with(const std::string& text, const std::string& needle) {
-  const auto pos = text.rfind(needle);
-  if (pos == std::string::npos) return "";
-  const auto end = text.find('\n', pos);
-  const auto start = text.rfind('\n', pos);
-  return text.substr(start == std::string::npos ? 0 : start + 1,
-                     end - (start == std::string::npos ? 0 : start + 1));
-}
-
 // The whole suite on this computer: the services started in order, the recorder, the park
 // before the scenario ends, the settle, the summary.
 class SuiteNode {
@@ -198,12 +189,12 @@ bool SuiteNode::summarize() const {
       "faults %llu, final mode %s\n",
       s.limited_commands, s.hard_clips, s.setpoint_clips, s.faults,
       platform::mode_name(static_cast<platform::Mode>(s.mode)));
-  for (const auto& p : procs_) {  // each service's own closing line: deadline misses, overruns
-    const std::string text = p->output();
-    std::string line = last_line_with(text, "deadline misses");
-    if (line.empty()) line = last_line_with(text, "overruns");
-    if (!line.empty()) std::printf("  %s\n", line.c_str());
-  }
+  // The services' own counts, from their latest samples (not their logs).
+  std::printf(
+      "  washout: %llu samples rejected, %llu filter resets, %llu deadline misses; actuators: "
+      "%llu deadline misses; platform: %llu overruns, %llu brake overrides\n",
+      s.rejected_samples, s.filter_resets, s.washout_deadline_misses, s.actuator_deadline_misses,
+      s.overruns, s.brake_overrides);
   std::printf("  recording: %s/*.csv, logs: %s/*.log\n", out_.c_str(), out_.c_str());
   const bool complete = c.pose == c.motion && c.command == c.motion;
   if (!complete)

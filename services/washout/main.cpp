@@ -278,6 +278,7 @@ void WashoutNode::on_sample(const msg::AircraftMotion& a) {
   resets_total_.store(stage_.resets(), std::memory_order_relaxed);
   service::fill_pose(pose_, stage_.output(), stage_.rejected_steps(), stage_.resets(),
                      stage_.fault());
+  pose_.deadline_misses(motion_in_.deadline_misses());
   service::derive_header(pose_.header(), a.header(), ++seq_);
   pose_out_.write(pose_);
   ++samples_;

@@ -749,6 +749,11 @@ TEST(Console, TheMainJobWaitsOutAFreezeAndFliesAnotherScenarioToItsEnd) {
   EXPECT_GT(flown, 4.0) << "the session ended before the second scenario's end";
   EXPECT_EQ(job.exit_code(), 0) << job.output();
   EXPECT_NE(job.output().find("PARKED"), std::string::npos) << job.output();
+  // The summary's counts are the services' own, from their samples (not scraped from logs).
+  EXPECT_NE(job.output().find("  washout: 0 samples rejected, 0 filter resets, "),
+            std::string::npos)
+      << job.output();
+  EXPECT_NE(job.output().find(" deadline misses; platform: "), std::string::npos) << job.output();
 }
 
 }  // namespace

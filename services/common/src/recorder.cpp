@@ -208,6 +208,9 @@ std::size_t Recorder::take_poses() {
     }
     for (int i = 0; i < 6; ++i)
       stats_.max_abs[i] = std::max(stats_.max_abs[i], std::abs(stats_.pose[i]));
+    stats_.rejected_samples = p.rejected_samples();
+    stats_.filter_resets = p.filter_resets();
+    stats_.washout_deadline_misses = p.deadline_misses();
     ++n;
     ++counts_.pose;
   }
@@ -221,6 +224,7 @@ std::size_t Recorder::take_commands() {
   while (r.command.take(c)) {
     if ((c.soft_mask() | c.rate_mask() | c.hard_mask()) != 0) ++stats_.limited_commands;
     stats_.hard_clips = c.hard_clips();
+    stats_.actuator_deadline_misses = c.deadline_misses();
     ++n;
     ++counts_.command;
   }
@@ -238,6 +242,8 @@ void Recorder::take_states() {
     }
     stats_.faults = s.faults();
     stats_.setpoint_clips = s.setpoint_clips();
+    stats_.overruns = s.overruns();
+    stats_.brake_overrides = s.brake_overrides();
     stats_.commands_received = s.commands_received();
     if (s.commands_received() > 0)
       stats_.max_latency_ns = std::max<long long>(stats_.max_latency_ns, s.command_latency_ns());

@@ -30,6 +30,10 @@ struct RecorderStats {
   unsigned long long commands_received = 0;  // by the platform
   int mode = 0;
   long long max_latency_ns = 0;
+  // The services' own counts, as their latest samples carry them:
+  unsigned long long rejected_samples = 0, filter_resets = 0;  // the washout's
+  unsigned long long washout_deadline_misses = 0, actuator_deadline_misses = 0;
+  unsigned long long overruns = 0, brake_overrides = 0;  // the platform's
 };
 
 class Recorder {
