@@ -28,6 +28,7 @@ find_package(fastrtps REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # credential diagnostics (DDS Security)
 find_package(tinyxml2 REQUIRED)
+find_package(fmt 9 REQUIRED)  # formatting into fixed buffers (the servo loop's log lines)
 
 set(MOTIONCUE_CONFIG_DIR "${CMAKE_SOURCE_DIR}/configs")
 

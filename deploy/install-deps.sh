@@ -12,6 +12,7 @@ packages=(
   libxml2-utils                                            # xmllint: the QoS XML is checked
   openssl                                                  # deploy/security/make-pki.sh
   libssl-dev libtinyxml2-dev                               # credential diagnostics
+  libfmt-dev                                               # formatting into fixed buffers
   systemd iproute2 util-linux                              # unit checks, namespaces as computers
   python3 python3-matplotlib python3-numpy                 # evaluation plots (motioncue-omct)
 )

@@ -11,12 +11,12 @@ target_include_directories(motioncue_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(motioncue_service PRIVATE
   MOTIONCUE_DEFAULT_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")
 target_link_libraries(motioncue_service PUBLIC motioncue_cli motioncue_dds motioncue_config
-                      PRIVATE motioncue_files motioncue_warnings)
+                      PRIVATE motioncue_files motioncue_warnings fmt::fmt)
 
 add_library(motioncue_console_text STATIC src/console_text.cpp)
 add_library(motioncue::console_text ALIAS motioncue_console_text)
 target_link_libraries(motioncue_console_text PUBLIC motioncue_service motioncue_washout
-                      PRIVATE motioncue_files motioncue_warnings)
+                      PRIVATE motioncue_files motioncue_warnings fmt::fmt)
 
 add_library(motioncue_recorder STATIC src/recorder.cpp)
 add_library(motioncue::recorder ALIAS motioncue_recorder)

@@ -41,6 +41,8 @@
 #include <cstdio>
 #include <ctime>
 #include <iostream>
+
+#include <fmt/format.h>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -762,13 +764,14 @@ int do_motion(Station& st, msg::MotionCommandKind k, const char* what, std::ostr
   const double total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   // From the first write to the platform's state showing it done, the writes that took, and the
   // whole wait with the search for the platform.
-  char timing[128];
-  std::snprintf(timing, sizeof timing,
-                " (confirmed by the platform %.1f ms after sending, written %d time%s, %.0f ms in "
-                "all)",
-                st.last_ack_ms(), st.last_writes(), st.last_writes() == 1 ? "" : "s", total_ms);
-  const std::string writes = " (written " + std::to_string(st.last_writes()) + " time" +
-                             (st.last_writes() == 1 ? ")" : "s)");
+  const char* plural = st.last_writes() == 1 ? "" : "s";
+  const std::string timing = fmt::format(
+      FMT_STRING(
+          " (confirmed by the platform {:.1f} ms after sending, written {} time{}, {:.0f} ms "
+          "in all)"),
+      st.last_ack_ms(), st.last_writes(), plural, total_ms);
+  const std::string writes =
+      fmt::format(FMT_STRING(" (written {} time{})"), st.last_writes(), plural);
   out << (rc == 0 ? std::string(what) + timing : answer_prefix(rc) + reason + writes) << "\n";
   return rc;
 }

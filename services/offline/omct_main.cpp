@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iostream>
 
+#include <fmt/format.h>
+
 #include "motioncue/cli/args.hpp"
 #include "motioncue/config/config_error.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
@@ -25,13 +27,11 @@ void write_csv(const std::string& path, const std::vector<offline::OmctPoint>& p
   std::ofstream f(path);
   if (!f) throw config::ConfigError(path + ": cannot write file");
   f << "test,input,output,frequency_rad_s,gain,phase_deg,steady,distortion,limited\n";
-  char buf[256];
   for (const offline::OmctPoint& p : points) {
     const offline::OmctTest& t = offline::omct_tests()[static_cast<std::size_t>(p.test - 1)];
-    std::snprintf(buf, sizeof buf, "%d,%s,%s,%.6g,%.8g,%.6f,%d,%.6g,%d\n", t.number, t.input,
-                  t.output, p.frequency, p.gain, p.phase_deg, p.steady ? 1 : 0, p.distortion,
-                  p.limited ? 1 : 0);
-    f << buf;
+    f << fmt::format(FMT_STRING("{},{},{},{:.6g},{:.8g},{:.6f},{:d},{:.6g},{:d}\n"), t.number,
+                     t.input, t.output, p.frequency, p.gain, p.phase_deg, p.steady, p.distortion,
+                     p.limited);
   }
   if (!f.flush()) throw config::ConfigError(path + ": write failed");
 }

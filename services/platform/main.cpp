@@ -22,12 +22,13 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
@@ -141,7 +142,16 @@ class PlatformNode {
   void take_actuator_command();                             // 2
   const platform::BaseStatus& step_base(std::int64_t now);  // 3
   void publish_state(const platform::BaseStatus& bs);       // 4
-  void say(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  // A line for the log thread, formatted into a fixed buffer (no allocation: the servo loop
+  // says it). Formats are checked at compile time (FMT_STRING); a longer line is cut.
+  template <typename... A>
+  void say(fmt::format_string<A...> format, A&&... args) {
+    LogLine line;
+    const auto r =
+        fmt::format_to_n(line.text.data(), line.text.size() - 1, format, std::forward<A>(args)...);
+    *r.out = '\0';
+    if (!log_box_.try_put(line)) ++log_dropped_;
+  }
   void log_lines();  // the logger thread
 
   const Config cfg_;
@@ -233,20 +243,10 @@ void PlatformNode::on_actuator_command(const msg::ActuatorCommand& c,
 void PlatformNode::on_motion_command(const msg::MotionCommand& c,
                                      const eprosima::fastdds::dds::SampleInfo& info) {
   Motion m{c, {}, {}, {}};
-  std::snprintf(m.sender.data(), m.sender.size(), "%s", part_.sender_of(info).c_str());
-  std::snprintf(m.source.data(), m.source.size(), "%s",
-                text::escaped(c.source(), 32).c_str());  // off the servo loop
+  service::set_text(m.sender, part_.sender_of(info));
+  service::set_text(m.source, text::escaped(c.source(), 32));  // off the servo loop
   m.writer = bus::writer_of(info);
   motion_box_.put(m);
-}
-
-void PlatformNode::say(const char* format, ...) {
-  LogLine line;
-  va_list ap;
-  va_start(ap, format);
-  std::vsnprintf(line.text.data(), line.text.size(), format, ap);
-  va_end(ap);
-  if (!log_box_.try_put(line)) ++log_dropped_;
 }
 
 void PlatformNode::log_lines() {
@@ -294,7 +294,7 @@ bool PlatformNode::apply_local_stop() {
   const bool was = servo_.stop_pressed();
   const bool due = servo_.local_stop(pressed);
   if (pressed != was)
-    say("%s: local stop input %s", kName,
+    say(FMT_STRING("{}: local stop input {}"), kName,
         !pressed                    ? "released"
         : stop_input_->unreadable() ? "unreadable: stopping (fails safe)"
                                     : "pressed: stopping");
@@ -308,9 +308,8 @@ bool PlatformNode::apply_motion_commands() {
         servo_.motion({m.writer, m.cmd.id(), static_cast<int>(m.cmd.kind())});
     service::answer(st_.ack(), a.id, a.ok, a.reason.data());
     if (a.repeat) continue;  // answered again, not carried out (nor said) again
-    say("%s: motion command %llu from %s (says %s): %s%s", kName,
-        static_cast<unsigned long long>(a.id), m.sender.data(), m.source.data(),
-        a.ok ? "done" : "refused: ", a.reason.data());
+    say(FMT_STRING("{}: motion command {} from {} (says {}): {}{}"), kName, a.id, m.sender.data(),
+        m.source.data(), a.ok ? "done" : "refused: ", a.reason.data());
   }
   return any;
 }
@@ -340,7 +339,7 @@ const platform::BaseStatus& PlatformNode::step_base(std::int64_t now) {
   const platform::BaseStatus& bs = servo_.step(gap > cfg_.geometry.command_timeout ? gap : dt_);
   if (servo_.mode_changed()) {
     const bool fault = bs.mode == platform::Mode::kFault;
-    say("%s: %s -> %s%s%.100s%s", kName, platform::mode_name(servo_.mode_before()),
+    say(FMT_STRING("{}: {} -> {}{}{:.100}{}"), kName, platform::mode_name(servo_.mode_before()),
         platform::mode_name(bs.mode), fault ? " (" : "", fault ? bs.fault.c_str() : "",
         fault ? ")" : "");
   }

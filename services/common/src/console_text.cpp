@@ -1,5 +1,7 @@
 #include "motioncue/service/console_text.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -218,10 +220,9 @@ std::string describe_param(const washout::ParamSpec& s, std::optional<double> pr
 }
 
 std::string list_line(const washout::ParamSpec& s, std::size_t width) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%-27s %-9s %-8s %s", s.name.c_str(), s.symbol.c_str(),
-                s.unit == "-" ? "(none)" : s.unit.c_str(), s.description.c_str());
-  return fit(buf, width);
+  return fit(fmt::format(FMT_STRING("{:<27} {:<9} {:<8} {}"), s.name, s.symbol,
+                         s.unit == "-" ? "(none)" : s.unit, s.description),
+             width);
 }
 
 }  // namespace motioncue::service
