@@ -10,6 +10,7 @@ function(motioncue_service name dir)
 endfunction()
 
 motioncue_service(motioncue-flight flight)
+motioncue_service(motioncue-flightgear flightgear motioncue_flightgear)
 motioncue_service(motioncue-washout washout motioncue_stages)
 motioncue_service(motioncue-actuators actuators motioncue_stages)
 motioncue_service(motioncue-platform platform motioncue_stages fmt::fmt)

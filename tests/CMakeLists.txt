@@ -31,3 +31,6 @@ endif()
 # The QoS profiles are XML that any tool (and another DDS vendor's) must be able to read.
 find_program(XMLLINT xmllint REQUIRED)
 add_test(NAME qos_xml_well_formed COMMAND ${XMLLINT} --noout "${CMAKE_SOURCE_DIR}/configs/qos/motioncue.xml")
+# So must the FlightGear protocol (fgfs refuses a file that is not, and then sends nothing).
+add_test(NAME flightgear_protocol_xml_well_formed
+         COMMAND ${XMLLINT} --noout "${CMAKE_SOURCE_DIR}/configs/flightgear/motioncue.xml")

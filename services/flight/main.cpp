@@ -237,6 +237,7 @@ void FlightNode::publish_motion(const offline::FlightPlayer::Sample& s, std::int
   }
   m_.airspeed_mps(s.info->airspeed);
   m_.altitude_m(s.info->altitude);
+  m_.source_time_s(s.t);
   motion_out_.write(m_);
   longest_write_ns_ = std::max(longest_write_ns_, runtime::monotonic_ns() - now);
 }

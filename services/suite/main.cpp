@@ -67,6 +67,8 @@ SuiteNode::SuiteNode(cli::Args& args)
       part_(service::participant_options(args, kName)),
       rec_(part_, out_),
       motion_cmd_(part_, bus::topic::kMotionCommand, "command") {
+  if (args.get("--flight") != "stub" && args.get("--flight") != "flightgear")
+    throw std::runtime_error("--flight is stub or flightgear, not " + args.get("--flight"));
   if (args.has("--cpus")) common_.insert(common_.end(), {"--cpus", args.get("--cpus")});
   // Each service with its own role from the same directory.
   if (args.has("--security")) common_.insert(common_.end(), {"--security", args.get("--security")});
@@ -85,7 +87,8 @@ SuiteNode::SuiteNode(cli::Args& args)
 service::Child& SuiteNode::start(const std::string& svc, std::vector<std::string> extra) {
   std::vector<std::string> argv{bin_ + "/motioncue-" + svc};
   argv.insert(argv.end(), common_.begin(), common_.end());
-  const bool loop = svc == "flight" || svc == "washout" || svc == "actuators" || svc == "platform";
+  const bool loop = svc == "flight" || svc == "flightgear" || svc == "washout" ||
+                    svc == "actuators" || svc == "platform";
   if (realtime_ && loop) argv.push_back("--realtime");
   argv.insert(argv.end(), extra.begin(), extra.end());
   procs_.push_back(std::make_unique<service::Child>(argv, out_ + "/" + svc + ".log"));
@@ -110,7 +113,14 @@ void SuiteNode::start_chain() {
     rec_.wait(std::chrono::milliseconds(10));
   if (!rec_.chain_matched())
     std::printf("%s: the recorder did not match every stage within 20 s\n", kName);
-  flight_ = &start("flight", {"--scenario", args_.get("--scenario"), "--wait-subscribers", "2"});
+  if (args_.get("--flight") == "flightgear") {  // FlightGear in the loop, through the bridge
+    std::vector<std::string> fg{
+        "--listen", args_.get("--fg-listen"), "--seconds", args_.get("--seconds"), "--wait", "180"};
+    if (args_.has("--fg-props")) fg.insert(fg.end(), {"--fg-props", args_.get("--fg-props")});
+    flight_ = &start("flightgear", fg);
+  } else {
+    flight_ = &start("flight", {"--scenario", args_.get("--scenario"), "--wait-subscribers", "2"});
+  }
 }
 
 void SuiteNode::progress() const {
@@ -174,7 +184,9 @@ void SuiteNode::settle() {
 bool SuiteNode::summarize() const {
   const auto& c = rec_.counts();
   const auto& s = rec_.stats();
-  std::printf("\nmotioncue-suite summary (%s)\n", args_.get("--scenario").c_str());
+  std::printf("\nmotioncue-suite summary (%s)\n", args_.get("--flight") == "flightgear"
+                                                      ? "FlightGear"
+                                                      : args_.get("--scenario").c_str());
   std::printf(
       "  samples: aircraft %llu -> washout poses %llu -> actuator commands %llu -> platform took "
       "%llu\n",
@@ -233,6 +245,17 @@ int main(int argc, char** argv) {
                 "pilot profile (configs/pilots/NAME.yaml): set and schedule; instead of --params")
             .option("--out", "DIR", "recording and logs", "out/suite")
             .option("--bin-dir", "DIR", "where the services are (default: next to this program)")
+            .option("--flight", "SOURCE",
+                    "stub (the flight model, --scenario) or flightgear (the bridge: FlightGear "
+                    "sends to --fg-listen)",
+                    "stub")
+            .option("--fg-listen", "ADDR:PORT", "flightgear: where FlightGear sends",
+                    "127.0.0.1:5510")
+            .option("--fg-props", "HOST:PORT",
+                    "flightgear: FlightGear's property server, for the instructor's freeze")
+            .option("--seconds", "S",
+                    "flightgear: how long to fly (from its first moving frame) before parking",
+                    "60")
             .flag("--no-realtime",
                   "run the loop services at normal priority even where real-time is permitted");
       },

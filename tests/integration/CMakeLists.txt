@@ -28,6 +28,7 @@ endfunction()
 
 integration_test(test_suite)
 integration_test(test_supervisory)
+integration_test(test_flightgear_loop)
 integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # Each of these load tests sets its own load (two CPU hogs, or readers killed): never two at a
 # time, which would be four hogs and two real-time suites on two cores. The computers' tests

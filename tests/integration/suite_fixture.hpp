@@ -156,8 +156,8 @@ class Suite {
     // The loop services real-time wherever the test may give it (CI runs as root), as the main
     // job and the deployment run them: at normal priority a loaded CI machine starved a stage
     // past the base's 50 ms watchdog now and then, and the base faulted mid-test.
-    const bool loop = service == "flight" || service == "washout" || service == "actuators" ||
-                      service == "platform";
+    const bool loop = service == "flight" || service == "flightgear" || service == "washout" ||
+                      service == "actuators" || service == "platform";
     if (loop && service::realtime_permitted() &&
         std::find(argv.begin(), argv.end(), "--realtime") == argv.end())
       argv.push_back("--realtime");

@@ -19,6 +19,11 @@ class FlightFreeze {
   explicit FlightFreeze(double fade_s = 1.0);
 
   void freeze() { frozen_ = true; }
+  // Frozen and already at rest (no fade in): a source that has sent nothing yet.
+  void hold_at_rest() {
+    frozen_ = true;
+    tau_ = 1;
+  }
   void resume() { frozen_ = false; }
   bool frozen() const { return frozen_; }  // as requested
   // Whether the track advances after this step: not while frozen (it holds its sample).
