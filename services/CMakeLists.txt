@@ -19,3 +19,9 @@ motioncue_service(motioncue-record record motioncue_recorder)
 motioncue_service(motioncue-suite suite motioncue_recorder)
 motioncue_service(motioncue-bench bench motioncue_offline)
 motioncue_service(motioncue-console console motioncue_console_text motioncue_files fmt::fmt)
+
+# The FlightGear bridge's resampling figures (README): motioncue-fg-figures [RECORDING.fgrec].
+add_executable(motioncue-fg-figures flightgear/figures.cpp)
+target_link_libraries(motioncue-fg-figures PRIVATE motioncue_flightgear motioncue_stages motioncue_config
+                                                   motioncue_warnings)
+target_compile_definitions(motioncue-fg-figures PRIVATE MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")

@@ -15,7 +15,7 @@ function(integration_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} motioncue_test_support motioncue_warnings)
   add_dependencies(${name} motioncue-console motioncue-flight motioncue-washout motioncue-actuators
                    motioncue-platform motioncue-supervisor motioncue-record motioncue-offline
-                   motioncue-bench)
+                   motioncue-bench motioncue-flightgear motioncue-suite)
   set(props TIMEOUT ${T_TIMEOUT} LABELS integration)
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
@@ -29,6 +29,9 @@ endfunction()
 integration_test(test_suite)
 integration_test(test_supervisory)
 integration_test(test_flightgear_loop)
+# A real fgfs flight: FlightGear alone loads both cores for half a minute (scenery, shaders), so
+# it runs by itself (SERIAL), with the real-time tests' lock.
+integration_test(test_flightgear_live TIMEOUT 400 LOCK realtime_load SERIAL LIBS motioncue_service motioncue_flightgear)
 integration_test(test_bus TIMEOUT 120 LIBS motioncue_dds)
 # Each of these load tests sets its own load (two CPU hogs, or readers killed): never two at a
 # time, which would be four hogs and two real-time suites on two cores. The computers' tests

@@ -140,8 +140,6 @@ Source BridgeCore::source_at(double now_s) const {
 }
 
 void BridgeCore::advance(double now_s, double dt, bool resting) {
-  double moved = 0;
-  bool held = true;  // tau did not follow the clock this tick
   if (size_ > 0) {
     const bool interpolate = opt_.method == Resampling::kInterpolate;
     const double target = now_s + offset(now_s) - (interpolate ? opt_.delay_s : 0);
@@ -154,16 +152,15 @@ void BridgeCore::advance(double now_s, double dt, bool resting) {
     } else if (!resting) {
       const double next =
           std::min(std::clamp(target, tau_ + kSlewLo * dt, tau_ + kSlewHi * dt), limit);
-      held = next >= limit;
-      moved = std::max(next - tau_, 0.0);
-      tau_ += moved;
+      tau_ = std::max(next, tau_);
     }
   }
   if (restart_published_ && anchored_) {
-    published_ = tau_;  // a new epoch's time is FlightGear's sim time again
+    published_ = tau_;  // a new epoch starts at FlightGear's sim time
     restart_published_ = false;
   } else {
-    published_ += resting || held ? dt : moved;  // with tau while it follows, else the clock
+    published_ += dt;  // uniform steps: the washout's derivatives want no jitter (source_time_s
+                       // carries FlightGear's own time)
   }
 }
 

@@ -75,7 +75,7 @@ TEST(Bridge, BeforeAnyFrameItPublishesRestAndItsTimeRuns) {
 }
 
 // A ramp read by linear interpolation stays on the ramp, whatever the frames' jitter; the
-// published time is FlightGear's sim time while the frames flow.
+// published time steps by exactly the loop's dt, and stays within the jitter of sim time.
 TEST(Bridge, ARampStaysLinear) {
   BridgeCore core({}, 1);
   Sim sim;
@@ -87,7 +87,8 @@ TEST(Bridge, ARampStaysLinear) {
     ASSERT_EQ(o.source, Source::kLive) << ticks[k].now;
     ASSERT_FALSE(o.resting);
     EXPECT_NEAR(o.cues.f[0], 0.5 * o.sim_time, 1e-9) << ticks[k].now;
-    EXPECT_NEAR(o.cues.t, o.sim_time, 1e-9);
+    EXPECT_NEAR(o.cues.t - ticks[k - 1].out.cues.t, kDt, 1e-12);
+    EXPECT_NEAR(o.cues.t, o.sim_time, 0.01);
     ++live;
   }
   EXPECT_GT(live, 500u);
@@ -216,7 +217,7 @@ TEST(Bridge, AResetStartsANewEpoch) {
   EXPECT_EQ(ticks.back().out.epoch, 7u);
   EXPECT_EQ(reset.counts().epochs, 1u);
   EXPECT_LT(ticks.back().out.cues.t, 4.0) << "the new epoch's time is the new sim time";
-  EXPECT_NEAR(ticks.back().out.cues.t, ticks.back().out.sim_time, 1e-9);
+  EXPECT_NEAR(ticks.back().out.cues.t, ticks.back().out.sim_time, 0.1);
 }
 
 // Whatever arrives (random bytes, non-finite values, time going back and forth), what comes out

@@ -11,9 +11,12 @@
 //    past the newest sample it holds the newest.
 //  - extrapolate: tau = clock + offset, past the newest sample along the last two samples' line,
 //    for at most the horizon, then held.
-// The published time advances with tau while the samples flow, and with the clock while they do
-// not (held, at rest), so that it never stands still nor goes back. Sim time going back, or
-// forward by more than epoch_jump_s, starts a new epoch (a reset): the stream's time restarts.
+// The published time starts at FlightGear's sim time and advances by exactly the loop's dt each
+// tick, held or at rest too: the washout forms derivatives (the angular acceleration at the
+// pilot's head) from it, and tau's 0.75-1.25 rate gave spikes of 50 m/s^2 there. FlightGear's own
+// time of the values read is BridgeOutput::sim_time (AircraftMotion.source_time_s). Sim time
+// going back, or forward by more than epoch_jump_s, starts a new epoch (a reset): the stream's
+// time restarts at the new sim time.
 //
 // States. A gap in packets (or in sim time's advance) up to hold_s is held or extrapolated.
 // Longer, the source is stalled: the cues fade to rest (FlightFreeze, as the flight stub's freeze)
