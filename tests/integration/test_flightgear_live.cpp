@@ -230,7 +230,7 @@ TEST(FlightGearLive, ARealFlightMatchesFlightGearsOwnLogAndTheInstructorPausesIt
   // its sim time; and every sample a fade's length into a stall or a pause, at rest.
   constexpr double kFade = 1.0 + 0.01;
   std::size_t compared = 0, outside = 0, resting = 0, not_at_rest = 0;
-  double worst = 0;
+  double worst = -HUGE_VAL;  // the largest miss (negative: inside the log's values by that)
   std::size_t j = 0;
   for (const Seen& x : w.seen) {
     const PhaseSeen* ph = w.phase_at(x.t);
@@ -260,7 +260,7 @@ TEST(FlightGearLive, ARealFlightMatchesFlightGearsOwnLogAndTheInstructorPausesIt
   const double flown = own.back().sim_time_s - own.front().sim_time_s;
   std::printf(
       "fgfs wrote %zu frames over %.1f s of sim time (%.0f a second); the bridge published "
-      "%zu samples, %zu compared with the log, %zu values outside it (worst by %.3g ft/s^2); "
+      "%zu samples, %zu compared with the log, %zu values outside it (largest miss %.3g ft/s^2); "
       "%d stalls\n",
       own.size(), flown, static_cast<double>(own.size()) / flown, w.seen.size(), compared, outside,
       worst, w.stalls);
