@@ -110,6 +110,10 @@ void BridgeCore::new_epoch() {
   anchored_ = false;
   ++out_.epoch;
   restart_published_ = true;
+  // The cues go from what they were to the new epoch's over fade_s: a reset never steps them.
+  blend_from_f_ = out_.cues.f;
+  blend_from_w_ = out_.cues.w;
+  blend_ = 0;
 }
 
 void BridgeCore::note_offset(double offset, double now_s) {
@@ -230,6 +234,12 @@ const BridgeOutput& BridgeCore::step(double now_s, double dt) {
   a.touchdown = out_.cues.touchdown;
   a.turbulence = out_.cues.turbulence;
   out_.cues = freeze_.step(a, dt);
+  if (blend_ < 1) {  // a new epoch: from the last epoch's cues into the new ones
+    blend_ = std::min(1.0, blend_ + dt / opt_.fade_s);
+    const double u = blend_ * blend_ * (3 - 2 * blend_);
+    out_.cues.f = (1 - u) * blend_from_f_ + u * out_.cues.f;
+    out_.cues.w = (1 - u) * blend_from_w_ + u * out_.cues.w;
+  }
   out_.resting = freeze_.weight() > 0;
   out_.attitude = s.attitude;
   out_.airspeed = s.airspeed;

@@ -220,6 +220,28 @@ TEST(Bridge, AResetStartsANewEpoch) {
   EXPECT_NEAR(ticks.back().out.cues.t, ticks.back().out.sim_time, 0.1);
 }
 
+// A reset mid-flight (sim time back to 0, the aircraft elsewhere: other cues) blends the cues
+// from the old epoch's into the new one's: no step on the wire.
+TEST(Bridge, AResetBlendsTheCuesInsteadOfSteppingThem) {
+  BridgeCore core({}, 1);
+  std::vector<Tick> ticks;
+  for (double now = 0; now < 10; now += kDt) {
+    if (std::fmod(now, 1.0 / 60) < kDt) {
+      FgSample s;
+      const bool after = now >= 5;
+      s.t = after ? now - 5 : now + 100;  // the reset at 5 s
+      s.f = Vec3(after ? -2.0 : 3.0, 0, -kGravity);
+      core.arrive(s, now);
+    }
+    ticks.push_back({now, core.step(now, kDt)});
+  }
+  EXPECT_EQ(core.counts().epochs, 1u);
+  EXPECT_NEAR(ticks[static_cast<std::size_t>(4.5 / kDt)].out.cues.f[0], 3.0, 1e-12);
+  EXPECT_NEAR(ticks.back().out.cues.f[0], -2.0, 1e-12);
+  // A smoothstep over the fade: its steepest tick is 1.5 dt / fade of the 5 m/s^2 between.
+  EXPECT_LE(largest_jump(ticks, 2000), 5.0 * 1.5 * kDt / 1.0 + 1e-9);
+}
+
 // Whatever arrives (random bytes, non-finite values, time going back and forth), what comes out
 // is finite and its time runs on.
 TEST(Bridge, BadInputNeverReachesTheOutput) {

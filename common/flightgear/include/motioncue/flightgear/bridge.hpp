@@ -16,7 +16,8 @@
 // pilot's head) from it, and tau's 0.75-1.25 rate gave spikes of 50 m/s^2 there. FlightGear's own
 // time of the values read is BridgeOutput::sim_time (AircraftMotion.source_time_s). Sim time
 // going back, or forward by more than epoch_jump_s, starts a new epoch (a reset): the stream's
-// time restarts at the new sim time.
+// time restarts at the new sim time, and the cues blend from the last epoch's into the new one's
+// over fade_s (a smoothstep), so that a reset never steps them.
 //
 // States. A gap in packets (or in sim time's advance) up to hold_s is held or extrapolated.
 // Longer, the source is stalled: the cues fade to rest (FlightFreeze, as the flight stub's freeze)
@@ -121,6 +122,8 @@ class BridgeCore {
   bool anchored_ = false;           // tau follows the clock (else: set at the next step)
   bool restart_published_ = false;  // a new epoch: the published time restarts at tau
   double tau_ = 0, published_ = 0;
+  Vec3 blend_from_f_ = Vec3(0, 0, -kGravity), blend_from_w_ = Vec3::Zero();
+  double blend_ = 1;  // a new epoch's blend from the last cues: 0 .. 1 (done)
   bool was_on_ground_ = false;
   double touchdown_until_ = -1;  // published time the touchdown window ends
   offline::FlightFreeze freeze_;
