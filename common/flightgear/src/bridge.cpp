@@ -163,8 +163,7 @@ void BridgeCore::advance(double now_s, double dt, bool resting) {
     published_ = tau_;  // a new epoch starts at FlightGear's sim time
     restart_published_ = false;
   } else {
-    published_ += dt;  // uniform steps: the washout's derivatives want no jitter (source_time_s
-                       // carries FlightGear's own time)
+    published_ += dt;  // uniform steps (source_time_s carries FlightGear's own time)
   }
 }
 

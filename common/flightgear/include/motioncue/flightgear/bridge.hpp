@@ -12,12 +12,13 @@
 //  - extrapolate: tau = clock + offset, past the newest sample along the last two samples' line,
 //    for at most the horizon, then held.
 // The published time starts at FlightGear's sim time and advances by exactly the loop's dt each
-// tick, held or at rest too: the washout forms derivatives (the angular acceleration at the
-// pilot's head) from it, and tau's 0.75-1.25 rate gave spikes of 50 m/s^2 there. FlightGear's own
-// time of the values read is BridgeOutput::sim_time (AircraftMotion.source_time_s). Sim time
-// going back, or forward by more than epoch_jump_s, starts a new epoch (a reset): the stream's
-// time restarts at the new sim time, and the cues blend from the last epoch's into the new one's
-// over fade_s (a smoothstep), so that a reset never steps them.
+// tick, held or at rest too: the washout steps on a uniform stream, as with the flight stub, and
+// neither the arrival clock's jitter nor tau's catching up (at most 25% off the clock's rate,
+// while the time map moves) reaches its integration. FlightGear's own time of the values read is
+// BridgeOutput::sim_time (AircraftMotion.source_time_s). Sim time going back, or forward by more
+// than epoch_jump_s, starts a new epoch (a reset): the stream's time restarts at the new sim
+// time, and the cues blend from the last epoch's into the new one's over fade_s (a smoothstep),
+// so that a reset never steps them.
 //
 // States. A gap in packets (or in sim time's advance) up to hold_s is held or extrapolated.
 // Longer, the source is stalled: the cues fade to rest (FlightFreeze, as the flight stub's freeze)
