@@ -11,7 +11,13 @@ target_include_directories(motioncue_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 target_compile_definitions(motioncue_service PRIVATE
   MOTIONCUE_DEFAULT_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")
 target_link_libraries(motioncue_service PUBLIC motioncue_cli motioncue_dds motioncue_config
-                      PRIVATE motioncue_files motioncue_warnings fmt::fmt)
+                      PRIVATE motioncue_files motioncue_warnings)
+
+# What a flight source publishes (the flight stub, the FlightGear bridge).
+add_library(motioncue_flight_outputs STATIC src/flight_outputs.cpp)
+add_library(motioncue::flight_outputs ALIAS motioncue_flight_outputs)
+target_link_libraries(motioncue_flight_outputs PUBLIC motioncue_service motioncue_offline
+                      PRIVATE motioncue_text motioncue_warnings)
 
 add_library(motioncue_console_text STATIC src/console_text.cpp)
 add_library(motioncue::console_text ALIAS motioncue_console_text)

@@ -15,8 +15,7 @@
 #include "motioncue/config/scenario_yaml.hpp"
 #include "motioncue/offline/csv.hpp"
 #include "motioncue/offline/flight_player.hpp"
-#include "motioncue/service/convert.hpp"
-#include "motioncue/service/match_watch.hpp"
+#include "motioncue/service/flight_outputs.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/text/quote.hpp"
 
@@ -25,7 +24,6 @@ using namespace motioncue;
 namespace {
 
 constexpr const char* kName = "motioncue-flight";
-constexpr std::size_t kReasonBytes = 200;  // of a refusal's reason, on the wire and in the log
 
 // A scenario file, or the name of one in configs/scenarios/.
 std::string scenario_path(const std::string& s) {
@@ -76,34 +74,25 @@ class FlightNode {
  private:
   bool take_commands();  // the instructor's; true when one was answered
   void carry_out(const msg::FlightCommand& c);
-  void answer(unsigned long long id, bool ok, const std::string& why);
   bool take_loaded();  // a scenario loaded off this thread: to the player
   bool start_next();   // the new scenario, once the cues rest
-  void publish_motion(const offline::FlightPlayer::Sample& s, std::int64_t now);
-  void publish_phase(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due);
+  void publish(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due);
 
   const double rate_;
   const std::int64_t period_ns_;
   offline::FlightPlayer player_;
   service::RealtimeStart realtime_;
   bus::Participant part_;
-  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out_;
-  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out_;
+  service::FlightOutputs out_;
   bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in_;
-  std::unique_ptr<service::MatchWatch> seen_;
-  msg::AircraftMotion m_;
-  msg::FlightPhase phase_;
+  const std::uint64_t epoch_;  // this run's: every stage follows a restart at once
   msg::FlightCommand fc_;
   // A scenario change: loaded off the loop thread (making a track takes a while).
   std::future<config::FlightScenario> loading_;
   unsigned long long loading_id_ = 0;
   std::int64_t deadline_ = 0;
   unsigned long long late_ = 0;
-  std::int64_t longest_late_ns_ = 0, longest_write_ns_ = 0;  // the worst hold-ups
-  bool first_ = true;
-  std::uint32_t was_unseen_ = 0;
-  std::int64_t next_phase_ns_ = 0;  // the phase is written on change and twice a second: a
-                                    // heartbeat, so that a console sees when the flight stops
+  std::int64_t longest_late_ns_ = 0;  // the worst hold-up
 };
 
 FlightNode::FlightNode(cli::Args& args, Config cfg)
@@ -113,24 +102,17 @@ FlightNode::FlightNode(cli::Args& args, Config cfg)
               args.has("--repeat")),
       realtime_(args, kName),  // before the participant
       part_(service::participant_options(args, kName)),
-      motion_out_(part_, bus::topic::kAircraftMotion, part_.stream_profile()),
-      phase_out_(part_, bus::topic::kFlightPhase, "state"),
-      commands_in_(part_, bus::topic::kFlightCommand, "command", /*listen=*/true) {
+      out_(part_, kName),
+      commands_in_(part_, bus::topic::kFlightCommand, "command", /*listen=*/true),
+      epoch_(service::new_epoch()) {
   realtime_.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
-  // Says on the log, until it has, when a peer it needs is not to be seen (discovery).
-  seen_ = std::make_unique<service::MatchWatch>(
-      kName, std::vector<service::MatchWatch::Need>{{"aircraft-motion readers (motioncue-washout)",
-                                                     "washout",
-                                                     [this] { return motion_out_.matched(); }}});
   service::raise_loop_priority(args, kName, service::kFlightPriority);
-  m_.header().epoch(service::new_epoch());  // this run's: every stage follows a restart at once
-  phase_.scenario(player_.name());
 }
 
 void FlightNode::wait_for_subscribers(long count) {
   const std::int64_t give_up = runtime::monotonic_ns() + 30'000'000'000;
-  while (motion_out_.matched() < count && !runtime::stop_requested()) {
+  while (out_.motion_writer().matched() < count && !runtime::stop_requested()) {
     if (runtime::monotonic_ns() > give_up)
       throw std::runtime_error("subscribers did not appear within 30 s");
     runtime::sleep_until_ns(runtime::monotonic_ns() + 10'000'000);
@@ -153,8 +135,7 @@ void FlightNode::run() {
     longest_late_ns_ = std::max(longest_late_ns_, now - deadline_);
     // Held up (a write waited on a reader that died): go on from now rather than in a burst.
     if (now > deadline_ + 5 * period_ns_) deadline_ = now;
-    publish_motion(s, now);
-    publish_phase(s, now, due);
+    publish(s, now, due);
     deadline_ += period_ns_;
   }
 }
@@ -163,12 +144,6 @@ bool FlightNode::take_commands() {
   bool any = false;
   while (commands_in_.take(fc_)) carry_out(fc_), any = true;
   return any;
-}
-
-void FlightNode::answer(unsigned long long id, bool ok, const std::string& why) {
-  const std::string reason = text::escaped(why, kReasonBytes);  // bounded on the wire too
-  service::answer(phase_.ack(), id, ok, reason);
-  if (!ok) std::printf("%s: command %llu refused: %s\n", kName, id, reason.c_str());
 }
 
 void FlightNode::carry_out(const msg::FlightCommand& c) {
@@ -184,7 +159,7 @@ void FlightNode::carry_out(const msg::FlightCommand& c) {
       break;
     case msg::FlightCommandKind::SCENARIO:
       if (player_.switching() || loading_.valid())
-        return answer(c.id(), false, "a scenario change is under way");
+        return out_.answer(c.id(), false, "a scenario change is under way");
       loading_ = std::async(std::launch::async, [path = scenario_path(c.scenario()), r = rate_] {
         service::normal_priority();  // off the loop: not at the loop's class it inherited
         return config::load_flight_scenario(path, r);
@@ -193,15 +168,16 @@ void FlightNode::carry_out(const msg::FlightCommand& c) {
       what = "loading scenario " + text::quoted(c.scenario(), 80);
       break;
     default:  // a kind this flight model does not know (a foreign writer, a newer IDL)
-      return answer(c.id(), false,
-                    "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
+      return out_.answer(
+          c.id(), false,
+          "unknown flight command kind " + std::to_string(static_cast<int>(c.kind())));
   }
   // The sender by its authenticated identity (--security), and what it says it is.
   std::printf("%s: %s (from %s, says %s)\n", kName, what.c_str(),
               text::quoted(part_.sender_of(commands_in_.info()), 48).c_str(),
               text::quoted(c.source(), 64).c_str());
   std::fflush(stdout);
-  if (c.kind() != msg::FlightCommandKind::SCENARIO) answer(c.id(), true, "");
+  if (c.kind() != msg::FlightCommandKind::SCENARIO) out_.answer(c.id(), true, "");
 }
 
 bool FlightNode::take_loaded() {
@@ -210,68 +186,34 @@ bool FlightNode::take_loaded() {
   try {
     config::FlightScenario next = loading_.get();
     player_.switch_to(next.name, std::move(next.flight));  // fades to rest first
-    answer(loading_id_, true, "");
+    out_.answer(loading_id_, true, "");
   } catch (const std::exception& e) {
-    answer(loading_id_, false, e.what());
+    out_.answer(loading_id_, false, e.what());
   }
   return true;
 }
 
 bool FlightNode::start_next() {
   if (!player_.start_next_at_rest()) return false;
-  phase_.scenario(player_.name());
   std::printf("%s: %s, %zu samples\n", kName, player_.name().c_str(), player_.samples());
   std::fflush(stdout);
   return true;
 }
 
-void FlightNode::publish_motion(const offline::FlightPlayer::Sample& s, std::int64_t now) {
-  m_.header().seq(m_.header().seq() + 1);
-  m_.header().sample_time_s(s.t);
-  m_.header().origin_stamp_ns(now);
-  m_.header().stamp_ns(now);
-  for (std::size_t i = 0; i < 3; ++i) {
-    m_.specific_force()[i] = s.cues.f[static_cast<Eigen::Index>(i)];
-    m_.body_rate()[i] = s.cues.w[static_cast<Eigen::Index>(i)];
-    m_.attitude()[i] = s.info->attitude[static_cast<Eigen::Index>(i)];
-  }
-  m_.airspeed_mps(s.info->airspeed);
-  m_.altitude_m(s.info->altitude);
-  m_.source_time_s(s.t);
-  motion_out_.write(m_);
-  longest_write_ns_ = std::max(longest_write_ns_, runtime::monotonic_ns() - now);
-}
-
-// On a flag's change, an answer, a change in what it cannot see, and twice a second.
-void FlightNode::publish_phase(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due) {
-  const std::uint32_t unseen = seen_->missing();
-  if (!(first_ || due || unseen != was_unseen_ || s.cues.on_ground != phase_.on_ground() ||
-        s.cues.touchdown != phase_.touchdown() || s.cues.turbulence != phase_.turbulence_level() ||
-        now >= next_phase_ns_))
-    return;
-  next_phase_ns_ = now + 500'000'000;
-  phase_.header() = m_.header();
-  phase_.on_ground(s.cues.on_ground);
-  phase_.touchdown(s.cues.touchdown);
-  phase_.turbulence_level(s.cues.turbulence);
-  phase_.frozen(player_.frozen());
-  phase_.scenario_left_s(s.left_s);
-  if (unseen != was_unseen_) phase_.unseen(seen_->peers(unseen));
-  was_unseen_ = unseen;
-  const std::int64_t before = runtime::monotonic_ns();
-  phase_out_.write(phase_);
-  longest_write_ns_ = std::max(longest_write_ns_, runtime::monotonic_ns() - before);
-  first_ = false;
+void FlightNode::publish(const offline::FlightPlayer::Sample& s, std::int64_t now, bool due) {
+  out_.motion(s.t, s.cues, {s.info->attitude, s.info->airspeed, s.info->altitude, s.cues.t}, epoch_,
+              now);
+  out_.phase(s.cues, {player_.frozen(), player_.name(), s.left_s}, now, due);
 }
 
 void FlightNode::report() {
-  motion_out_.wait_for_acks(std::chrono::milliseconds(1000));  // deliver the last samples too
-  phase_out_.wait_for_acks(std::chrono::milliseconds(200));
+  out_.motion_writer().wait_for_acks(std::chrono::milliseconds(1000));  // the last samples too
+  out_.phase_writer().wait_for_acks(std::chrono::milliseconds(200));
   std::printf(
       "%s: published %llu samples, %llu late by more than half a period, longest late %.1f ms, "
       "longest write %.1f ms\n",
-      kName, static_cast<unsigned long long>(m_.header().seq()), late_,
-      static_cast<double>(longest_late_ns_) / 1e6, static_cast<double>(longest_write_ns_) / 1e6);
+      kName, out_.published(), late_, static_cast<double>(longest_late_ns_) / 1e6,
+      static_cast<double>(out_.longest_write_ns()) / 1e6);
 }
 
 int run(cli::Args& args) {

@@ -21,8 +21,7 @@
 
 #include "AircraftMotionPubSubTypes.h"
 #include "motioncue/flightgear/bridge.hpp"
-#include "motioncue/service/convert.hpp"
-#include "motioncue/service/match_watch.hpp"
+#include "motioncue/service/flight_outputs.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/text/quote.hpp"
 
@@ -140,9 +139,7 @@ class FlightGearNode {
   void say_refusal(flightgear::Refusal r);
   bool take_commands(std::int64_t now);  // true when one was answered
   bool settle_pending(std::int64_t now);
-  void answer(unsigned long long id, bool ok, const std::string& why);
-  void publish_motion(const flightgear::BridgeOutput& o, std::int64_t now);
-  void publish_phase(const flightgear::BridgeOutput& o, std::int64_t now, bool due);
+  void publish(const flightgear::BridgeOutput& o, std::int64_t now, bool due);
 
   const double rate_, seconds_, wait_s_;
   const std::int64_t period_ns_;
@@ -151,12 +148,8 @@ class FlightGearNode {
   FgControl control_;
   service::RealtimeStart realtime_;
   bus::Participant part_;
-  bus::Writer<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_out_;
-  bus::Writer<msg::FlightPhase, msg::FlightPhasePubSubType> phase_out_;
+  service::FlightOutputs out_;
   bus::Reader<msg::FlightCommand, msg::FlightCommandPubSubType> commands_in_;
-  std::unique_ptr<service::MatchWatch> seen_;
-  msg::AircraftMotion m_;
-  msg::FlightPhase phase_;
   msg::FlightCommand fc_;
   struct Pending {  // a FREEZE or RESUME sent, waiting for FlightGear to show it
     unsigned long long id;
@@ -164,10 +157,8 @@ class FlightGearNode {
     std::int64_t by_ns;
   };
   std::optional<Pending> pending_;
-  std::int64_t start_ns_ = 0, waiting_since_ns_ = 0, next_phase_ns_ = 0;
+  std::int64_t start_ns_ = 0, waiting_since_ns_ = 0;
   flightgear::Source was_ = flightgear::Source::kWaiting;
-  bool first_ = true;
-  std::uint32_t was_unseen_ = 0;
   unsigned long long late_ = 0;
 };
 
@@ -181,15 +172,10 @@ FlightGearNode::FlightGearNode(cli::Args& args, const flightgear::BridgeOptions&
       control_(args.has("--fg-props") ? args.get("--fg-props") : ""),
       realtime_(args, kName),  // before the participant
       part_(service::participant_options(args, kName)),
-      motion_out_(part_, bus::topic::kAircraftMotion, part_.stream_profile()),
-      phase_out_(part_, bus::topic::kFlightPhase, "state"),
+      out_(part_, kName),
       commands_in_(part_, bus::topic::kFlightCommand, "command", /*listen=*/true) {
   realtime_.raise_new_threads();  // the participant's threads, not this one
   service::announce_ready(kName);
-  seen_ = std::make_unique<service::MatchWatch>(
-      kName, std::vector<service::MatchWatch::Need>{{"aircraft-motion readers (motioncue-washout)",
-                                                     "washout",
-                                                     [this] { return motion_out_.matched(); }}});
   service::raise_loop_priority(args, kName, service::kFlightPriority);
   std::printf("%s: listening for FlightGear on %s, %s\n", kName, args.get("--listen").c_str(),
               control_.configured() ? ("its property server at " + args.get("--fg-props")).c_str()
@@ -210,8 +196,7 @@ void FlightGearNode::run() {
     bool due = take_commands(now);
     due |= settle_pending(now);
     const flightgear::BridgeOutput& o = core_.step(static_cast<double>(now) / 1e9, dt);
-    publish_motion(o, now);
-    publish_phase(o, now, due || o.source != was_);
+    publish(o, now, due);
     using flightgear::Source;
     const bool flicker = (was_ == Source::kLive && o.source == Source::kHeld) ||
                          (was_ == Source::kHeld && o.source == Source::kLive);
@@ -262,20 +247,21 @@ bool FlightGearNode::take_commands(std::int64_t now) {
     any = true;
     const auto kind = fc_.kind();
     if (kind == msg::FlightCommandKind::SCENARIO) {
-      answer(fc_.id(), false,
-             "FlightGear flies its own aircraft: there are no scenarios to choose");
+      out_.answer(fc_.id(), false,
+                  "FlightGear flies its own aircraft: there are no scenarios to choose");
       continue;
     }
     if (kind != msg::FlightCommandKind::FREEZE && kind != msg::FlightCommandKind::RESUME) {
-      answer(fc_.id(), false,
-             "unknown flight command kind " + std::to_string(static_cast<int>(kind)));
+      out_.answer(fc_.id(), false,
+                  "unknown flight command kind " + std::to_string(static_cast<int>(kind)));
       continue;
     }
     std::string why;
     if (!control_.configured()) {
-      answer(fc_.id(), false, "no control of FlightGear's pause: start the bridge with --fg-props");
+      out_.answer(fc_.id(), false,
+                  "no control of FlightGear's pause: start the bridge with --fg-props");
     } else if (!control_.pause(kind == msg::FlightCommandKind::FREEZE, &why)) {
-      answer(fc_.id(), false, why);
+      out_.answer(fc_.id(), false, why);
     } else {
       pending_ = Pending{fc_.id(), kind == msg::FlightCommandKind::FREEZE, now + kAnswerWithinNs};
       any = false;  // answered once FlightGear shows it
@@ -288,11 +274,11 @@ bool FlightGearNode::settle_pending(std::int64_t now) {
   if (!pending_) return false;
   if (core_.any() && core_.newest().paused == pending_->pause) {
     std::printf("%s: FlightGear %s\n", kName, pending_->pause ? "paused" : "resumed");
-    answer(pending_->id, true, "");
+    out_.answer(pending_->id, true, "");
   } else if (now > pending_->by_ns) {
-    answer(pending_->id, false,
-           std::string("FlightGear did not show the ") + (pending_->pause ? "pause" : "resume") +
-               " within 3 s");
+    out_.answer(pending_->id, false,
+                std::string("FlightGear did not show the ") +
+                    (pending_->pause ? "pause" : "resume") + " within 3 s");
   } else {
     return false;
   }
@@ -300,51 +286,15 @@ bool FlightGearNode::settle_pending(std::int64_t now) {
   return true;
 }
 
-void FlightGearNode::answer(unsigned long long id, bool ok, const std::string& why) {
-  const std::string reason = text::escaped(why, 200);
-  service::answer(phase_.ack(), id, ok, reason);
-  if (!ok) std::printf("%s: command %llu refused: %s\n", kName, id, reason.c_str());
-  std::fflush(stdout);
-}
-
-void FlightGearNode::publish_motion(const flightgear::BridgeOutput& o, std::int64_t now) {
-  m_.header().seq(m_.header().seq() + 1);
-  m_.header().sample_time_s(o.cues.t);
-  m_.header().origin_stamp_ns(now);
-  m_.header().stamp_ns(now);
-  m_.header().epoch(o.epoch);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto e = static_cast<Eigen::Index>(i);
-    m_.specific_force()[i] = o.cues.f[e];
-    m_.body_rate()[i] = o.cues.w[e];
-    m_.attitude()[i] = o.attitude[e];
-  }
-  m_.airspeed_mps(o.airspeed);
-  m_.altitude_m(o.altitude);
-  m_.source_time_s(o.sim_time);
-  motion_out_.write(m_);
-}
-
-void FlightGearNode::publish_phase(const flightgear::BridgeOutput& o, std::int64_t now, bool due) {
-  const std::uint32_t unseen = seen_->missing();
-  if (!(first_ || due || unseen != was_unseen_ || o.cues.on_ground != phase_.on_ground() ||
-        o.cues.touchdown != phase_.touchdown() || o.cues.turbulence != phase_.turbulence_level() ||
-        now >= next_phase_ns_))
-    return;
-  next_phase_ns_ = now + 500'000'000;
-  phase_.header() = m_.header();
-  phase_.on_ground(o.cues.on_ground);
-  phase_.touchdown(o.cues.touchdown);
-  phase_.turbulence_level(o.cues.turbulence);
-  phase_.frozen(o.source == flightgear::Source::kPaused);
-  phase_.scenario("flightgear (" + std::string(source_name(o.source)) + ")");
-  phase_.scenario_left_s(seconds_ > 0 && start_ns_ != 0
-                             ? std::max(0.0, seconds_ - static_cast<double>(now - start_ns_) / 1e9)
-                             : -1);
-  if (unseen != was_unseen_) phase_.unseen(seen_->peers(unseen));
-  was_unseen_ = unseen;
-  phase_out_.write(phase_);
-  first_ = false;
+void FlightGearNode::publish(const flightgear::BridgeOutput& o, std::int64_t now, bool due) {
+  out_.motion(o.cues.t, o.cues, {o.attitude, o.airspeed, o.altitude, o.sim_time}, o.epoch, now);
+  const double left = seconds_ > 0 && start_ns_ != 0
+                          ? std::max(0.0, seconds_ - static_cast<double>(now - start_ns_) / 1e9)
+                          : -1;
+  out_.phase(o.cues,
+             {o.source == flightgear::Source::kPaused,
+              "flightgear (" + std::string(source_name(o.source)) + ")", left},
+             now, due);
 }
 
 void FlightGearNode::report() const {
@@ -355,7 +305,7 @@ void FlightGearNode::report() const {
       "%s: published %llu samples; datagrams taken %llu, refused %llu (length %llu, magic %llu, "
       "version %llu, non-finite %llu); %llu with sim time standing, %llu new epochs, %llu stalls, "
       "%llu periods late\n",
-      kName, static_cast<unsigned long long>(m_.header().seq()), c.taken,
+      kName, out_.published(), c.taken,
       refused(Refusal::kLength) + refused(Refusal::kMagic) + refused(Refusal::kVersion) +
           refused(Refusal::kNonFinite),
       refused(Refusal::kLength), refused(Refusal::kMagic), refused(Refusal::kVersion),
