@@ -43,6 +43,10 @@ cli::Args declared() {
       .option("--base-rate", "HZ", "the base's servo rate (the platform's --rate)", "1000")
       .range("--rate", 1, 100000, "Hz")
       .range("--base-rate", 100, 10000, "Hz")
+      .option("--intensity", "K",
+              "fly the input at K times its intensity (its departure from level flight at rest)",
+              "1")
+      .range("--intensity", 0, 100, "")
       .flag("--workspace", "print the single-axis reach of --geometry and exit")
       .flag("--list-scenarios", "list the built-in scenarios and their formulas");
   return args;
@@ -109,6 +113,10 @@ void print_summary(const std::string& source, const config::ParamSetFile& set,
               sum.max_abs_S[2]);
   std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
               sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
+  std::printf("  washout limits: force in %llu steps, rate in %llu, tilt rate in %llu\n",
+              static_cast<unsigned long long>(sum.washout_force_limited),
+              static_cast<unsigned long long>(sum.washout_rate_limited),
+              static_cast<unsigned long long>(sum.washout_tilt_limited));
   if (geometry)
     std::printf("  actuators: limiting acted in %llu steps, hard clips %llu\n",
                 static_cast<unsigned long long>(sum.limited_steps),
@@ -137,7 +145,8 @@ int run(int argc, char** argv) {
     return 0;
   }
   std::string source;
-  const offline::Track track = load_track(args, &source);
+  const offline::Track track =
+      offline::with_intensity(load_track(args, &source), args.get_double("--intensity"));
   const auto set = config::load_param_set(args.get("--params"), track.dt);
   const std::string out = args.get("--output");
 

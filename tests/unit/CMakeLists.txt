@@ -3,8 +3,9 @@ motioncue_test(test_washout
           washout/test_adaptation.cpp washout/test_gradient.cpp washout/test_washback.cpp
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
           washout/test_tilt_accel.cpp washout/test_golden.cpp washout/test_reference.cpp
-          washout/test_schema_gen.cpp ${CMAKE_SOURCE_DIR}/tests/support/reference_washout.cpp
-  LIBS motioncue_washout motioncue_config)
+          washout/test_schema_gen.cpp washout/test_limited.cpp
+          ${CMAKE_SOURCE_DIR}/tests/support/reference_washout.cpp
+  LIBS motioncue_washout motioncue_config motioncue_offline)
 target_compile_definitions(test_washout PRIVATE MOTIONCUE_SCHEMA_GEN="$<TARGET_FILE:motioncue-schema-gen>")
 motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp config/test_read_file.cpp
                LIBS motioncue_config motioncue_files)

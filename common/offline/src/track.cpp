@@ -99,4 +99,14 @@ Track make_scenario(const std::string& name, double rate_hz) {
   return tr;
 }
 
+Track with_intensity(const Track& in, double k) {
+  Track out = in;
+  const Vec3 rest(0, 0, -kGravity);
+  for (AircraftSample& s : out.samples) {
+    s.f = rest + k * (s.f - rest);
+    s.w *= k;
+  }
+  return out;
+}
+
 }  // namespace motioncue::offline

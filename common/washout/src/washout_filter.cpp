@@ -110,12 +110,17 @@ bool WashoutFilter::step(const WashoutInput& in, double dt) {
   // 1. Scale and limit the increment over level flight, not the whole vector, so no
   //    (1 - K) g stands in the heave channel.
   Vec3 f1, w1;
+  out_.limited = 0;
   unrolled<3>([&](auto a) {
     const ChannelParams& tp = params_.ch[a];
     constexpr double rest = a == kZ ? -kGravity : 0.0;
-    f1[a] = rest + clamp_abs(tp.K_t * (in.f_AA[a] - rest), tp.f_limit);
+    const double df = tp.K_t * (in.f_AA[a] - rest);
+    f1[a] = rest + clamp_abs(df, tp.f_limit);
     constexpr std::size_t r = kRotationAxisOfPair[a];  // pair a's rotation
-    w1[r] = clamp_abs(tp.K_r * in.w_AA[r], tp.w_limit);
+    const double dw = tp.K_r * in.w_AA[r];
+    w1[r] = clamp_abs(dw, tp.w_limit);
+    if (std::abs(df) > tp.f_limit) out_.limited |= kLimitedForce;
+    if (std::abs(dw) > tp.w_limit) out_.limited |= kLimitedRate;
   });
 
   // 2. To the inertial frame with the attitude of the previous pass: a_c = L_IS f_1 + g_I
@@ -224,6 +229,7 @@ void WashoutFilter::step_channel(const Vec3& f1, double dt) {
           accel_limited_step(s.bT, s.bTd, s.bL, s.bLd, k.tilt_rate_limit, k.tilt_accel_limit, dt);
     else
       s.bTd = rate_limit_step(s.bT, s.bL, k.tilt_rate_limit, dt);  // LIM in (2d)
+    if (std::abs(s.bTd) >= k.tilt_rate_limit) out_.limited |= kLimitedTilt;
   }
 
   out_.beta[r] = s.bT + s.bH;  // (2d)

@@ -21,7 +21,10 @@ struct RunSummary {
   Vec3 max_abs_S = Vec3::Zero();     // m
   Vec3 max_abs_beta = Vec3::Zero();  // rad
   std::uint64_t limited_steps = 0;   // steps where soft, rate or hard limiting acted
-  std::uint64_t hard_clips = 0;      // actuator-steps where the last hard clip acted
+  // Steps in which the washout's own limiters acted (WashoutOutput::limited): the scaled
+  // specific force's limit, the scaled angular rate's, the tilt-rate limit.
+  std::uint64_t washout_force_limited = 0, washout_rate_limited = 0, washout_tilt_limited = 0;
+  std::uint64_t hard_clips = 0;  // actuator-steps where the last hard clip acted
   // With the base (RunOptions::base): its servo ticks, and what its safety did in them.
   std::uint64_t base_ticks = 0;
   std::uint64_t base_brake_overrides = 0;  // actuator ticks the brake envelope overrode tracking

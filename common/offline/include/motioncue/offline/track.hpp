@@ -27,6 +27,10 @@ struct Track {
 // Linear interpolation onto a new uniform rate (flags: the earlier sample's).
 Track resample(const Track& in, double rate_hz);
 
+// The same flight at another intensity: each sample's departure from level flight at rest
+// (specific force [0, 0, -g], no rotation) times k, flags unchanged.
+Track with_intensity(const Track& in, double k);
+
 // The paper's idealised single-degree-of-freedom inputs (ALGORITHM.md, "Testing the Algorithm").
 struct ScenarioInfo {
   std::string name;

@@ -48,7 +48,12 @@ struct WashoutOutput {
   Vec3 beta_c_dot = Vec3::Zero();    // rad/s: Euler-rate input to the rotational filters
   std::array<std::array<double, 4>, kNumPairs> P{};  // adaptive parameters (x, y, z pairs)
   Vec3 J = Vec3::Zero();                             // cost of each pair
+  // The washout's own limiters that acted in this pass (bits): the limit of the scaled specific
+  // force increment (kLimitedForce), of the scaled angular rate (kLimitedRate), the tilt-rate
+  // limit of (2d) (kLimitedTilt).
+  std::uint8_t limited = 0;
 };
+inline constexpr std::uint8_t kLimitedForce = 1, kLimitedRate = 2, kLimitedTilt = 4;
 
 class WashoutFilter {
  public:
