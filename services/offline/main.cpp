@@ -113,6 +113,15 @@ void print_summary(const std::string& source, const config::ParamSetFile& set,
               sum.max_abs_S[2]);
   std::printf("  max |beta| roll %.3f  pitch %.3f  yaw %.3f deg\n", sum.max_abs_beta[0] / kDegToRad,
               sum.max_abs_beta[1] / kDegToRad, sum.max_abs_beta[2] / kDegToRad);
+  // The cues at the pilot's head against the aircraft's, axis by axis (x, y, z, p, q, r).
+  std::printf("  aircraft rms");
+  for (int i = 0; i < 6; ++i) std::printf(" %.6g", sum.cues.aircraft_rms(i));
+  std::printf("\n  cue strength");
+  for (int i = 0; i < 6; ++i) std::printf(" %.4f", sum.cues.strength(i));
+  std::printf("\n  cue shape");
+  for (int i = 0; i < 6; ++i) std::printf(" %.4f", sum.cues.correlation(i));
+  std::printf("\n  false cues: wrong sign %.3f s, tilt felt %.3f s\n", sum.cues.wrong_sign_s(),
+              sum.cues.tilt_felt_s());
   std::printf("  washout limits: force in %llu steps, rate in %llu, tilt rate in %llu\n",
               static_cast<unsigned long long>(sum.washout_force_limited),
               static_cast<unsigned long long>(sum.washout_rate_limited),

@@ -8,3 +8,5 @@ motioncue_test(test_check SOURCES test_check.cpp)
 add_dependencies(test_check motioncue-platform motioncue-flight motioncue-washout motioncue-actuators
                  motioncue-supervisor motioncue-record motioncue-console motioncue-suite
                  motioncue-bench)
+motioncue_test(test_sweep SOURCES test_sweep.cpp)
+add_dependencies(test_sweep motioncue-offline)

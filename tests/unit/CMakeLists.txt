@@ -10,7 +10,8 @@ target_compile_definitions(test_washout PRIVATE MOTIONCUE_SCHEMA_GEN="$<TARGET_F
 motioncue_test(test_config SOURCES config/test_param_set_yaml.cpp config/test_read_file.cpp
                LIBS motioncue_config motioncue_files)
 motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flight_scenarios.cpp offline/test_omct.cpp
-               offline/test_freeze.cpp offline/test_flight_player.cpp offline/test_csv_columns.cpp LIBS motioncue_offline motioncue_config)
+               offline/test_freeze.cpp offline/test_flight_player.cpp offline/test_csv_columns.cpp
+               offline/test_cue_metrics.cpp LIBS motioncue_offline motioncue_config)
 motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
           platform/test_base_safety.cpp platform/test_golden.cpp

@@ -150,6 +150,7 @@ RunSummary run_offline(const Track& track, const washout::WashoutParams& params,
     ++sum.steps;
     sum.max_abs_S = sum.max_abs_S.cwiseMax(o.S.cwiseAbs());
     sum.max_abs_beta = sum.max_abs_beta.cwiseMax(o.beta.cwiseAbs());
+    sum.cues.add(s.f, s.w, o.f_p, o.w_S, track.dt);
     sum.washout_force_limited += (o.limited & washout::kLimitedForce) != 0;
     sum.washout_rate_limited += (o.limited & washout::kLimitedRate) != 0;
     sum.washout_tilt_limited += (o.limited & washout::kLimitedTilt) != 0;

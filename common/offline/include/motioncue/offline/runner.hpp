@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/offline/cue_metrics.hpp"
 #include "motioncue/offline/track.hpp"
 #include "motioncue/platform/geometry.hpp"
 #include "motioncue/washout/params.hpp"
@@ -32,6 +33,7 @@ struct RunSummary {
   std::uint64_t base_faults = 0;
   std::uint64_t preroll_ticks = 0;  // ticks to engage before the track's first sample
   std::string base_final_mode;
+  CueMetrics cues;  // the pilot's cues against the aircraft's, every step
 };
 
 // What the chain is, offline: the washout stage alone; with a geometry the actuator stage too;
