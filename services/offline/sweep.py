@@ -56,6 +56,9 @@ def parse(out):
             r["base_limited"] = (num(r"brake overrides (\d+)", line) +
                                  num(r"setpoint clips (\d+)", line) + num(r"faults (\d+)", line))
     # Any limit: the washout's own too. The base's: the actuator block's and the base's safety.
+    r["which"] = " ".join(n for n, v in (("washout", r["washout_limited"]),
+                                          ("actuators", r["actuators_limited"]),
+                                          ("base", r["base_limited"])) if v > 0) or "-"
     r["base_hit"] = r["actuators_limited"] + r["base_limited"] > 0
     r["limited"] = r["base_hit"] or r["washout_limited"] > 0
     return r
@@ -211,7 +214,8 @@ def main():
                 sh, ch = summary(hit[1], axes) if hit else (float("nan"), float("nan"))
                 if hit:
                     marks[s] = (hit[0], sh, ch)
-                heads.append([name, s, head, any_head, "%.3f" % s1, "%.3f" % c1, "%.3f" % sh, "%.3f" % ch,
+                heads.append([name, s, head, hit[1]["which"] if hit else "-", any_head,
+                              "%.3f" % s1, "%.3f" % c1, "%.3f" % sh, "%.3f" % ch,
                               "%.3f" % one["wrong_sign_s"], "%.3f" % one["tilt_felt_s"],
                               " ".join(AXES[i] for i in axes)])
             if not a.no_plot:
@@ -221,7 +225,8 @@ def main():
         w.writerow(["input", "set", "factor", "limited", "base_limited"] + ["strength_" + x for x in AXES] +
                    ["shape_" + x for x in AXES] + ["wrong_sign_s", "tilt_felt_s"])
         w.writerows(rows)
-    hdr = ["input", "set", "base headroom", "any-limit headroom", "strength_1x", "shape_1x", "strength_at_headroom",
+    hdr = ["input", "set", "base headroom", "limits acting there", "any-limit headroom",
+           "strength_1x", "shape_1x", "strength_at_headroom",
            "shape_at_headroom", "wrong_sign_s_1x", "tilt_felt_s_1x", "main_axes"]
     with open(os.path.join(a.out, "headroom.csv"), "w", newline="") as f:
         w = csv.writer(f)
