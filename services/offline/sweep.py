@@ -194,7 +194,7 @@ def main():
     if a.inputs:
         inputs = [i for i in inputs if i[2] in a.inputs.split(",")]
     factors = [LO * (HI / LO) ** (j / (a.points - 1)) for j in range(a.points)]
-    rows, heads = [], []
+    rows, heads, edges = [], [], {}
     with Pool(2) as pool:
         for opt, src, name in inputs:
             series, marks = {}, {}
@@ -211,6 +211,11 @@ def main():
                                 ["%.4f" % v for v in r["strength"] + r["shape"]] +
                                 ["%.3f" % r["wrong_sign_s"], "%.3f" % r["tilt_felt_s"]])
                 s1, c1 = summary(one, axes)
+                # The cue each set gives at the edge of the base's envelope (or at 4x, when it
+                # has no limit there): headroom x strength, in units of the input's 1x RMS.
+                edge_k, edge_r = hit if hit else grid[-1]
+                edges.setdefault(name, []).append((s, edge_k * summary(edge_r, axes)[0],
+                                                   hit is not None))
                 sh, ch = summary(hit[1], axes) if hit else (float("nan"), float("nan"))
                 if hit:
                     marks[s] = (hit[0], sh, ch)
@@ -236,6 +241,22 @@ def main():
         f.write("| " + " | ".join(hdr) + " |\n|" + "---|" * len(hdr) + "\n")
         for h in heads:
             f.write("| " + " | ".join(h) + " |\n")
+    with open(os.path.join(a.out, "sweep.md"), "a") as f:
+        f.write("\n## The sets ranked by the cue they give at the edge of the base's envelope\n\n"
+                "Headroom x strength there (units of the input's 1x RMS); * : no base limit "
+                "within 4x (the cue at 4x). The mean rank is over the inputs.\n\n")
+        ranks = {}
+        f.write("| input | " + " | ".join(str(i + 1) for i in range(len(sets))) + " |\n|" +
+                "---|" * (len(sets) + 1) + "\n")
+        for name, es in edges.items():
+            es = sorted(es, key=lambda e: -e[1])
+            for i, e in enumerate(es):
+                ranks.setdefault(e[0], []).append(i + 1)
+            f.write("| %s | " % name + " | ".join("%s %.3f%s" % (e[0], e[1], "" if e[2] else "*")
+                                                 for e in es) + " |\n")
+        f.write("\n| set | mean rank |\n|---|---|\n")
+        for sname, rs in sorted(ranks.items(), key=lambda kv: sum(kv[1]) / len(kv[1])):
+            f.write("| %s | %.1f |\n" % (sname, sum(rs) / len(rs)))
     print("sweep: %d sets x %d inputs, %d grid runs; %s" % (len(sets), len(inputs), len(rows),
                                                             os.path.join(a.out, "sweep.md")))
 
