@@ -222,7 +222,10 @@ def main():
                 heads.append([name, s, head, hit[1]["which"] if hit else "-", any_head,
                               "%.3f" % s1, "%.3f" % c1, "%.3f" % sh, "%.3f" % ch,
                               "%.3f" % one["wrong_sign_s"], "%.3f" % one["tilt_felt_s"],
-                              " ".join(AXES[i] for i in axes)])
+                              " ".join(AXES[i] for i in axes)] +
+                             ["%.4f" % v for v in one["strength"] + one["shape"]] +
+                             (["%.4f" % v for v in hit[1]["strength"] + hit[1]["shape"]]
+                              if hit else [""] * 12))
             if not a.no_plot:
                 plot(a.out, name, series, marks)
     with open(os.path.join(a.out, "sweep.csv"), "w", newline="") as f:
@@ -233,14 +236,16 @@ def main():
     hdr = ["input", "set", "base headroom", "limits acting there", "any-limit headroom",
            "strength_1x", "shape_1x", "strength_at_headroom",
            "shape_at_headroom", "wrong_sign_s_1x", "tilt_felt_s_1x", "main_axes"]
+    per_axis = ([k + "_" + x + "_1x" for k in ("strength", "shape") for x in AXES] +
+                [k + "_" + x + "_at_headroom" for k in ("strength", "shape") for x in AXES])
     with open(os.path.join(a.out, "headroom.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(hdr)
+        w.writerow(hdr + per_axis)  # per axis too: at 1x and at the headroom
         w.writerows(heads)
     with open(os.path.join(a.out, "sweep.md"), "w") as f:
         f.write("| " + " | ".join(hdr) + " |\n|" + "---|" * len(hdr) + "\n")
         for h in heads:
-            f.write("| " + " | ".join(h) + " |\n")
+            f.write("| " + " | ".join(h[:len(hdr)]) + " |\n")
     with open(os.path.join(a.out, "sweep.md"), "a") as f:
         f.write("\n## The sets ranked by the cue they give at the edge of the base's envelope\n\n"
                 "Headroom x strength there (units of the input's 1x RMS); * : no base limit "
