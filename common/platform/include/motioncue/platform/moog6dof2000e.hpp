@@ -1,0 +1,86 @@
+// The MOOG 6DOF2000E motion base's Ethernet protocol, as public descriptions give it (ericloewe/
+// MCIS, src/include/MOOG6DOF2000E.h, BSD-3: read, not copied; not checked on a real base): the
+// command datagram (32 bytes) and the base's response (40 bytes), big-endian. Plain C++: no
+// sockets, no clock. The driver that speaks it (issue 25) is built on this.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace motioncue::platform::moog {
+
+inline constexpr std::size_t kCommandBytes = 32, kResponseBytes = 40;
+inline constexpr int kDefaultPort = 991;
+inline constexpr double kRateHz = 60;  // the base wants its commands without a break at this rate
+
+// Motion command words.
+enum class Command : std::uint32_t {
+  kDisable = 220,
+  kPark = 210,
+  kLowLimitEnable = 200,
+  kLowLimitDisable = 190,
+  kEngage = 180,
+  kStart = 175,
+  kLengthMode = 172,
+  kDofMode = 170,
+  kReset = 160,
+  kInhibit = 150,
+  kMdaMode = 140,
+  kNewPosition = 130,
+};
+
+// The encoded machine state: the low 4 bits of the response's state word.
+enum class State : std::uint8_t {
+  kPowerUp = 0x0,
+  kIdle = 0x1,
+  kStandby = 0x2,
+  kEngaged = 0x3,
+  kParking = 0x7,
+  kFault1 = 0x8,
+  kFault2 = 0x9,
+  kFault3 = 0xA,
+  kDisabled = 0xB,
+  kInhibited = 0xC,
+};
+const char* state_name(State s);  // "ENGAGED", ...; "UNKNOWN" for another code
+
+// Latched fault bits (asserted on 1).
+inline constexpr std::uint32_t kFaultEstop = 0x8000, kFaultSnubber = 0x4000,
+                               kFaultActRunaway = 0x2000, kFaultBattery = 0x1000,
+                               kFaultLowIdleRate = 0x0800, kFaultMotorThermal = 0x0400,
+                               kFaultCmdRange = 0x0200, kFaultInvalidFrame = 0x0100,
+                               kFaultWatchdog = 0x0080, kFaultLimitSwitch = 0x0040,
+                               kFaultDriveBus = 0x0020, kFaultAmplifier = 0x0010,
+                               kFaultComm = 0x0008, kFaultHoming = 0x0004, kFaultEnvelope = 0x0002,
+                               kFaultTorqueMonitor = 0x0001;
+// The set bits by name, joined with ", " ("ESTOP, ENVELOPE"); empty for none.
+std::string fault_names(std::uint32_t faults);
+
+// Command mode bits of the state word (bits 5-6), and its feedback type (bit 7).
+enum class CommandMode : std::uint8_t { kLength = 0, kDof = 1, kMda = 2, kInvalid = 3 };
+
+// A command: the word and six values: in DOF mode roll, pitch, heave, surge, yaw, lateral (rad,
+// m, the base's own axes and neutral); in length mode the six actuator lengths (m).
+struct CommandPacket {
+  Command word = Command::kNewPosition;
+  std::array<float, 6> value{};
+};
+std::array<std::uint8_t, kCommandBytes> encode(const CommandPacket& c);
+
+struct Response {
+  std::uint32_t faults = 0;       // latched fault bits
+  std::uint32_t discrete_io = 0;  // the base's discrete I/O bits
+  State state = State::kPowerUp;
+  CommandMode mode = CommandMode::kLength;
+  bool length_feedback = false;     // the feedback type bit
+  std::array<float, 6> feedback{};  // in the command's order and units
+};
+// A response of exactly kResponseBytes with finite feedback and a known state; else nothing.
+std::optional<Response> decode(const std::uint8_t* data, std::size_t size);
+// The response as the base sends it (for the emulator and the tests).
+std::array<std::uint8_t, kResponseBytes> encode(const Response& r);
+
+}  // namespace motioncue::platform::moog
