@@ -3,27 +3,11 @@
 #include <cmath>
 #include <cstring>
 
+#include "motioncue/math/big_endian.hpp"
+
 namespace motioncue::platform::moog {
 
 namespace {
-
-std::uint32_t be32(const std::uint8_t* p) {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
-         std::uint32_t{p[3]};
-}
-void put32(std::uint8_t* p, std::uint32_t v) {
-  for (int i = 3; i >= 0; --i, v >>= 8) p[i] = static_cast<std::uint8_t>(v & 0xff);
-}
-float as_float(std::uint32_t bits) {
-  float f;
-  std::memcpy(&f, &bits, sizeof f);
-  return f;
-}
-std::uint32_t bits_of(float f) {
-  std::uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
 
 bool known(std::uint8_t code) {
   switch (code) {
@@ -97,8 +81,9 @@ std::string fault_names(std::uint32_t faults) {
 
 std::array<std::uint8_t, kCommandBytes> encode(const CommandPacket& c) {
   std::array<std::uint8_t, kCommandBytes> out{};
-  put32(out.data(), static_cast<std::uint32_t>(c.word));
-  for (std::size_t i = 0; i < 6; ++i) put32(out.data() + 4 + 4 * i, bits_of(c.value[i]));
+  wire::put32(out.data(), static_cast<std::uint32_t>(c.word));
+  for (std::size_t i = 0; i < 6; ++i)
+    wire::put32(out.data() + 4 + 4 * i, wire::bits_as<std::uint32_t>(c.value[i]));
   // The last word is spare: zero.
   return out;
 }
@@ -106,16 +91,16 @@ std::array<std::uint8_t, kCommandBytes> encode(const CommandPacket& c) {
 std::optional<Response> decode(const std::uint8_t* data, std::size_t size) {
   if (data == nullptr || size != kResponseBytes) return std::nullopt;
   Response r;
-  r.faults = be32(data);
-  r.discrete_io = be32(data + 4);
-  const std::uint32_t state = be32(data + 8);
+  r.faults = wire::get32(data);
+  r.discrete_io = wire::get32(data + 4);
+  const std::uint32_t state = wire::get32(data + 8);
   const auto code = static_cast<std::uint8_t>(state & 0x0f);
   if (!known(code)) return std::nullopt;
   r.state = static_cast<State>(code);
   r.mode = static_cast<CommandMode>((state >> 5) & 0x3);
   r.length_feedback = (state & 0x80) != 0;
   for (std::size_t i = 0; i < 6; ++i) {
-    r.feedback[i] = as_float(be32(data + 12 + 4 * i));
+    r.feedback[i] = wire::bits_as<float>(wire::get32(data + 12 + 4 * i));
     if (!std::isfinite(r.feedback[i])) return std::nullopt;
   }
   return r;
@@ -123,12 +108,13 @@ std::optional<Response> decode(const std::uint8_t* data, std::size_t size) {
 
 std::array<std::uint8_t, kResponseBytes> encode(const Response& r) {
   std::array<std::uint8_t, kResponseBytes> out{};
-  put32(out.data(), r.faults);
-  put32(out.data() + 4, r.discrete_io);
-  put32(out.data() + 8, static_cast<std::uint32_t>(r.state) |
-                            (static_cast<std::uint32_t>(r.mode) << 5) |
-                            (r.length_feedback ? 0x80u : 0u));
-  for (std::size_t i = 0; i < 6; ++i) put32(out.data() + 12 + 4 * i, bits_of(r.feedback[i]));
+  wire::put32(out.data(), r.faults);
+  wire::put32(out.data() + 4, r.discrete_io);
+  wire::put32(out.data() + 8, static_cast<std::uint32_t>(r.state) |
+                                  (static_cast<std::uint32_t>(r.mode) << 5) |
+                                  (r.length_feedback ? 0x80u : 0u));
+  for (std::size_t i = 0; i < 6; ++i)
+    wire::put32(out.data() + 12 + 4 * i, wire::bits_as<std::uint32_t>(r.feedback[i]));
   return out;
 }
 
