@@ -102,3 +102,114 @@ TEST(Moog, FuzzedResponsesNeverCrashTheDecoder) {
 
 }  // namespace
 }  // namespace motioncue::platform::moog
+
+namespace motioncue::platform::moog {
+namespace {
+
+// The host's side of the protocol, driving the emulator at 60 Hz for `seconds`: `word` each frame
+// with the values `at(t)`.
+struct Host {
+  Emulator base;
+  double t = 0;
+  Response last;
+  explicit Host(Emulator::Options o) : base(o) {}
+  void run(double seconds, Command word, std::array<float, 6> (*at)(double) = nullptr) {
+    for (const double end = t + seconds; t < end; t += 1.0 / kRateHz) {
+      CommandPacket c;
+      c.word = word;
+      c.value = at ? at(t) : Envelope{}.neutral;
+      const auto d = encode(c);
+      base.receive(d.data(), d.size(), t);
+      last = base.step(t);
+    }
+  }
+  void silent(double seconds) {
+    for (const double end = t + seconds; t < end; t += 1.0 / kRateHz) last = base.step(t);
+  }
+};
+
+Emulator::Options quick() {
+  Emulator::Options o;
+  o.engage_s = 2;
+  o.park_s = 1;
+  return o;
+}
+
+TEST(MoogEmulator, EngagesAfterItsEngageTimeFollowsAndParks) {
+  Host h(quick());
+  h.run(0.5, Command::kDofMode);
+  EXPECT_EQ(h.last.state, State::kIdle);
+  EXPECT_NEAR(h.last.feedback[2], -0.4572f, 1e-6) << "parked at the bottom of its heave";
+  h.run(1.0, Command::kStart);
+  EXPECT_EQ(h.last.state, State::kStandby) << "still rising";
+  EXPECT_GT(h.last.feedback[2], -0.4572f);
+  h.run(1.2, Command::kStart);
+  EXPECT_EQ(h.last.state, State::kEngaged);
+  EXPECT_NEAR(h.last.feedback[2], -0.2286f, 0.01);
+  h.run(2, Command::kNewPosition, [](double t) {
+    auto v = Envelope{}.neutral;
+    v[3] = static_cast<float>(0.1 * std::sin(t));  // surge
+    return v;
+  });
+  EXPECT_EQ(h.last.state, State::kEngaged) << fault_names(h.last.faults);
+  EXPECT_NEAR(h.last.feedback[3], 0.1 * std::sin(h.t), 0.01) << "it follows";
+  h.run(1.5, Command::kPark);
+  EXPECT_EQ(h.last.state, State::kIdle);
+  EXPECT_EQ(h.last.faults, 0u);
+}
+
+TEST(MoogEmulator, TheWatchdogTheEnvelopeAndTheRangeFaultIt) {
+  {
+    Host h(quick());
+    h.run(3, Command::kStart);
+    ASSERT_EQ(h.last.state, State::kEngaged);
+    h.silent(0.2);  // the host stops sending
+    EXPECT_EQ(h.last.state, State::kFault2);
+    EXPECT_EQ(fault_names(h.last.faults), "WATCHDOG");
+  }
+  {
+    Host h(quick());
+    h.run(3, Command::kStart);
+    h.run(0.1, Command::kNewPosition, [](double) {
+      auto v = Envelope{}.neutral;
+      v[2] = 0.01f;  // above its top
+      return v;
+    });
+    EXPECT_EQ(fault_names(h.last.faults), "ENVELOPE");
+  }
+  {
+    Host h(quick());
+    h.run(3, Command::kStart);
+    h.run(0.1, Command::kNewPosition);
+    h.run(0.05, Command::kNewPosition, [](double) {
+      auto v = Envelope{}.neutral;
+      v[5] = 0.2f;  // a jump of 0.2 m in one frame
+      return v;
+    });
+    EXPECT_EQ(fault_names(h.last.faults), "CMD_RANGE");
+    // Reset clears it once parked.
+    h.run(1.5, Command::kPark);
+    h.run(0.1, Command::kReset);
+    EXPECT_EQ(h.last.state, State::kIdle);
+    EXPECT_EQ(h.last.faults, 0u);
+  }
+}
+
+TEST(MoogEmulator, AMalformedFrameAndAnInjectedFaultLatch) {
+  Host h(quick());
+  h.run(3, Command::kStart);
+  const std::uint8_t junk[7] = {1, 2, 3, 4, 5, 6, 7};
+  h.base.receive(junk, sizeof junk, h.t);
+  EXPECT_EQ(h.base.state(), State::kFault2);
+  EXPECT_EQ(fault_names(h.base.faults()), "INVALID_FRAME");
+  EXPECT_EQ(h.base.invalid_frames(), 1u);
+  Host g(quick());
+  g.run(3, Command::kStart);
+  g.base.inject(kFaultEstop);
+  g.run(0.1, Command::kNewPosition);
+  EXPECT_EQ(g.last.state, State::kFault2);
+  EXPECT_EQ(fault_names(g.last.faults), "ESTOP");
+}
+
+}  // namespace
+}  // namespace motioncue::platform::moog

@@ -69,6 +69,9 @@ struct CommandPacket {
   std::array<float, 6> value{};
 };
 std::array<std::uint8_t, kCommandBytes> encode(const CommandPacket& c);
+// A command of exactly kCommandBytes with a known word and finite values (what the base takes);
+// else nothing.
+std::optional<CommandPacket> decode_command(const std::uint8_t* data, std::size_t size);
 
 struct Response {
   std::uint32_t faults = 0;       // latched fault bits
@@ -82,5 +85,57 @@ struct Response {
 std::optional<Response> decode(const std::uint8_t* data, std::size_t size);
 // The response as the base sends it (for the emulator and the tests).
 std::array<std::uint8_t, kResponseBytes> encode(const Response& r);
+
+// The base's envelope in DOF mode, about its neutral (public description: x and y +-0.381 m,
+// heave 0 to -0.4572 m with neutral at -0.2286, roll and yaw +-0.50605 rad, pitch +-0.57585).
+struct Envelope {
+  std::array<float, 6> lo{-0.50605f, -0.57585f, -0.4572f, -0.381f, -0.50605f, -0.381f};
+  std::array<float, 6> hi{0.50605f, 0.57585f, 0.0f, 0.381f, 0.50605f, 0.381f};
+  std::array<float, 6> neutral{0, 0, -0.2286f, 0, 0, 0};
+  bool inside(const std::array<float, 6>& v) const;
+};
+
+// A stand-in base (motioncue-base-emulator, and the tests): the states and their timing, the
+// watchdog, the envelope and range checks, and feedback from a first-order servo, in DOF mode.
+// Its timings are the emulator's choices, stated in the README: the protocol comes from public
+// descriptions and was not checked on a real base. Plain C++: time passed in.
+class Emulator {
+ public:
+  struct Options {
+    double engage_s = 11;     // ENGAGE or START to ENGAGED (MCIS measured about 11 s)
+    double park_s = 5;        // PARK to IDLE
+    double watchdog_s = 0.1;  // engaged, no command for this long: FAULT2, WATCHDOG
+    double servo_s = 0.05;    // the servo's time constant
+    double max_step = 0.05;   // a command this far from the one before (m or rad): CMD_RANGE
+    Envelope envelope;
+  };
+  explicit Emulator(const Options& o);
+
+  // A datagram from the host at now_s: a malformed one latches INVALID_FRAME (and faults an
+  // engaged base).
+  void receive(const std::uint8_t* data, std::size_t size, double now_s);
+  // Advances the timers and the servo to now_s, and gives the response to send.
+  Response step(double now_s);
+  // A fault latched as if the base had found it (--fault NAME): FAULT2.
+  void inject(std::uint32_t faults);
+
+  State state() const { return state_; }
+  std::uint32_t faults() const { return faults_; }
+  unsigned long long frames() const { return frames_; }
+  unsigned long long invalid_frames() const { return invalid_; }
+  const std::array<float, 6>& position() const { return pos_; }
+
+ private:
+  void fault(std::uint32_t bits);
+  void command(const CommandPacket& c, double now_s);
+  Options opt_;
+  State state_ = State::kPowerUp;
+  CommandMode mode_ = CommandMode::kDof;
+  std::uint32_t faults_ = 0;
+  std::array<float, 6> pos_, target_;
+  double until_ = 0, last_command_s_ = -1, last_step_s_ = -1;
+  bool have_target_ = false;
+  unsigned long long frames_ = 0, invalid_ = 0;
+};
 
 }  // namespace motioncue::platform::moog
