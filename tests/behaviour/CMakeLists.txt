@@ -10,3 +10,5 @@ add_dependencies(test_check motioncue-platform motioncue-flight motioncue-washou
                  motioncue-bench)
 motioncue_test(test_sweep SOURCES test_sweep.cpp)
 add_dependencies(test_sweep motioncue-offline)
+motioncue_test(test_base_emulator SOURCES test_base_emulator.cpp LIBS motioncue_platform motioncue_service)
+add_dependencies(test_base_emulator motioncue-base-emulator)
