@@ -114,7 +114,7 @@ flightgear::BridgeOptions options_of(const cli::Args& args) {
   flightgear::BridgeOptions o;
   const std::string m = args.get("--resample");
   if (m != "interpolate" && m != "extrapolate")
-    throw std::runtime_error("--resample is interpolate or extrapolate, not " + text::quoted(m));
+    throw cli::UsageError("--resample is interpolate or extrapolate, not " + text::quoted(m));
   o.method = m == "interpolate" ? flightgear::Resampling::kInterpolate
                                 : flightgear::Resampling::kExtrapolate;
   o.delay_s = args.get_double("--delay");

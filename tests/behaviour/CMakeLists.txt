@@ -5,7 +5,7 @@ motioncue_test(test_no_bump SOURCES test_no_bump.cpp LIBS motioncue_washout moti
 motioncue_test(test_omct_tool SOURCES test_omct_tool.cpp LIBS motioncue_offline motioncue_config)
 add_dependencies(test_omct_tool motioncue-omct motioncue-offline)
 motioncue_test(test_check SOURCES test_check.cpp)
-add_dependencies(test_check motioncue-platform motioncue-flight motioncue-washout motioncue-actuators
+add_dependencies(test_check motioncue-platform motioncue-flight motioncue-flightgear motioncue-washout motioncue-actuators
                  motioncue-supervisor motioncue-record motioncue-console motioncue-suite
                  motioncue-bench)
 motioncue_test(test_sweep SOURCES test_sweep.cpp)

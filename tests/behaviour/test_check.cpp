@@ -68,7 +68,8 @@ class Check : public ::testing::Test {
 };
 
 TEST_F(Check, TheShippedFilesPass) {
-  for (const char* svc : {"platform", "flight", "washout", "actuators", "supervisor"}) {
+  for (const char* svc :
+       {"platform", "flight", "flightgear", "washout", "actuators", "supervisor"}) {
     const CommandResult r = run_command(bin(std::string("motioncue-") + svc) + " --check");
     EXPECT_EQ(r.exit_code, 0) << svc << ": " << r.output;
     EXPECT_NE(r.output.find("options valid"), std::string::npos) << r.output;
@@ -164,8 +165,8 @@ TEST_F(Check, ABadConfigFileExitsOneAndQuotesAtMostFortyBytes) {
 TEST_F(Check, EveryExecutableRefusesADiscoveryServerWithSecurity) {
   const std::string opts =
       " --transport lan --discovery-server 127.0.0.1:11811 --security " + dir_ + " ";
-  for (const char* exe : {"flight", "washout", "actuators", "platform", "supervisor", "record",
-                          "console", "suite", "bench"}) {
+  for (const char* exe : {"flight", "flightgear", "washout", "actuators", "platform", "supervisor",
+                          "record", "console", "suite", "bench"}) {
     for (const char* how : {"--check", ""}) {
       const CommandResult r =
           run_command("timeout 20 " + bin(std::string("motioncue-") + exe) + opts + how);
@@ -190,8 +191,8 @@ TEST_F(Check, EveryExecutableRefusesADiscoveryServerWithSecurity) {
 // MOTIONCUE_REQUIRE_SECURITY=1 (the systemd unit's default), every executable without --security
 // refuses to start, at --check and at start alike; =0 lets it run unsecured.
 TEST_F(Check, EveryExecutableRefusesToRunUnsecuredWhereSecurityIsRequired) {
-  for (const char* exe : {"flight", "washout", "actuators", "platform", "supervisor", "record",
-                          "console", "suite", "bench"}) {
+  for (const char* exe : {"flight", "flightgear", "washout", "actuators", "platform", "supervisor",
+                          "record", "console", "suite", "bench"}) {
     for (const char* how : {" --require-security --check", " --require-security"}) {
       const CommandResult r = run_command("timeout 20 " + bin(std::string("motioncue-") + exe) +
                                           " --domain 99" + std::string(how));
