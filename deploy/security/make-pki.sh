@@ -18,7 +18,8 @@
 #                                   (all by default), and the revocation list anew
 # After revoke, rotate or renew, copy the new bundles (and crl.pem) to the computers.
 #
-# Roles: flight, washout, actuators, platform, supervisor, instructor, recorder. The bench's
+# Roles: flight, flightgear (the FlightGear bridge, in the flight model's place: the same topics),
+# washout, actuators, platform, supervisor, instructor, recorder. The bench's
 # role (motioncue-bench: it plays the flight and reads the platform's state) is made only with
 # --bench, and granted the test domains 90-101 only: make it in a PKI of its own (its own CA),
 # and keep its key off a simulator's network.
@@ -57,6 +58,8 @@ request=$t/param_request supstatus=$t/supervisor_status
 declare -A pub sub
 pub[flight]="$aircraft $phase"
 sub[flight]="$flightcmd"
+pub[flightgear]="$aircraft $phase"
+sub[flightgear]="$flightcmd"
 pub[washout]="$pose $pstatus"
 sub[washout]="$aircraft $targets"
 pub[actuators]="$actuator"
@@ -71,7 +74,7 @@ pub[recorder]=""
 sub[recorder]="$t/*"
 pub[bench]="$aircraft"
 sub[bench]="$state"
-all_roles=(flight washout actuators platform supervisor instructor recorder bench)
+all_roles=(flight flightgear washout actuators platform supervisor instructor recorder bench)
 
 known_role() {
   local r

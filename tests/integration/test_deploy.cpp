@@ -96,7 +96,7 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   const std::string pki = s.dir() + "/pki";
   ASSERT_EQ(run_command(kSource + "/deploy/security/make-pki.sh " + pki).exit_code, 0);
   for (const std::string svc :
-       {"flight", "washout", "actuators", "platform", "supervisor", "record"}) {
+       {"flight", "flightgear", "washout", "actuators", "platform", "supervisor", "record"}) {
     const std::string line = "MOTIONCUE_REQUIRE_SECURITY=1 " + bin("motioncue-" + svc) +
                              " --config " + kSource + "/deploy/etc/" + svc + ".yaml";
     const CommandResult r = run_command(line + " --security " + pki + " --check");
