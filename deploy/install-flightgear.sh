@@ -5,16 +5,7 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
-packages=(flightgear xvfb xauth dbus)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -qq
-  apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+bash "$here/deploy/apt-install.sh" flightgear xvfb xauth dbus
 
 fg_root=${1:-/usr/share/games/flightgear}
 [ -d "$fg_root/Protocol" ] || { echo "no $fg_root/Protocol: is FG_ROOT right?" >&2; exit 1; }
