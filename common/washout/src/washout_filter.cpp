@@ -7,7 +7,6 @@
 #include <utility>
 
 #include "motioncue/washout/cost.hpp"
-#include "motioncue/washout/param_schema.hpp"
 
 namespace motioncue::washout {
 

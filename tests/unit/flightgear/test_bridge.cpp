@@ -199,7 +199,7 @@ TEST(Bridge, AResetStartsANewEpoch) {
   run(core, sim, 4, 100);
   const auto first = core.step(104.002, kDt);
   EXPECT_EQ(first.epoch, 6u) << "the first frame starts an epoch after the waiting one";
-  const auto after = run(core, sim, 4, 104.01);  // wall time on; sim time from 104 again...
+  const auto after = run(core, sim, 4, 104.01);  // sim time running on: the same epoch
   EXPECT_EQ(after.back().out.epoch, 6u);
   BridgeCore reset({}, 5);
   run(reset, sim, 4, 100);
