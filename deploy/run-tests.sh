@@ -11,4 +11,16 @@ bash "$here/deploy/install-deps.sh"
 bash "$here/deploy/install-flightgear.sh"  # a real fgfs flight is one of the tests (1.8 GB)
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONCUE_WERROR=ON
 cmake --build "$build" -j2
-ctest --test-dir "$build" -j2 --output-on-failure --repeat until-fail:2 --timeout 600
+status=0
+ctest --test-dir "$build" -j2 --output-on-failure --repeat until-fail:2 --timeout 600 || status=$?
+if [ "$status" -ne 0 ]; then
+  # Again at the very end, where a CI excerpt shows it: each failed test's failed assertions.
+  echo "=== what failed, from $build/Testing/Temporary/LastTest.log ==="
+  awk '/ Testing: /{buf=""; name=$3}
+       {buf=buf $0 "\n"}
+       /" end time: /{if (buf ~ /Test Failed/) {
+         n=split(buf, l, "\n"); print "--- " name
+         for (i=1; i<=n; i++) if (l[i] ~ /: Failure$/) for (j=i; j<i+7 && j<=n; j++) print l[j]
+       }}' "$build/Testing/Temporary/LastTest.log" | cut -c1-300 | tail -n 60
+fi
+exit "$status"

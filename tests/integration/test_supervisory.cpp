@@ -576,6 +576,21 @@ class CueWatch {
     return false;
   }
 
+  // Waits up to `timeout` for an ENGAGED platform state. The states are delivered in order, the
+  // history of a late match (transient local) first: once one ENGAGED state has come, no older
+  // state can follow it.
+  bool until_engaged(std::chrono::seconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      {
+        std::lock_guard<std::mutex> lk(m_);
+        if (engaged_states_ > 0) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+
   // Forgets what came so far (before the suite was engaged, say).
   void restart() {
     std::lock_guard<std::mutex> lk(m_);
@@ -625,6 +640,9 @@ class CueWatch {
 void start_watched(Suite& s, CueWatch& cues) {
   start_running_suite(s, {"--params", washout_config("AW4G")}, /*periodic=*/true);
   ASSERT_TRUE(status_shows(s.domain(), "MOTION ENGAGED")) << "the suite did not engage";
+  // Matched and live, not the engage's history arriving after the restart (discovery is slow on
+  // a loaded machine).
+  ASSERT_TRUE(cues.until_engaged(std::chrono::seconds(30))) << "no ENGAGED state reached the watch";
   cues.restart();
 }
 
