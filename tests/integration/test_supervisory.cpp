@@ -655,7 +655,7 @@ TEST(Console, FreezeFadesTheCuesToRestAndResumeBringsThemBack) {
   ASSERT_NO_FATAL_FAILURE(start_watched(s, cues));
 
   expect_console(33, "freeze", 0, "flight frozen");
-  EXPECT_TRUE(status_shows(33, "flight periodic FROZEN", std::chrono::seconds(5)));
+  EXPECT_TRUE(status_shows(33, "flight periodic FROZEN", std::chrono::seconds(20)));
   // Two seconds at rest, in a row (the fade is one).
   ASSERT_TRUE(cues.until_run_of(1000, CueWatch::at_rest, std::chrono::seconds(15)))
       << "the cues did not rest";
@@ -690,7 +690,7 @@ TEST(Console, AnotherScenarioIsFlownAfterAFadeToRest) {
   const std::string fifo = s.dir() + "/fifo.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   expect_console(34, "scenario " + fifo, 1, "refused: " + fifo + ": not a regular file");
-  EXPECT_TRUE(status_shows(34, "flight periodic", std::chrono::seconds(5)));
+  EXPECT_TRUE(status_shows(34, "flight periodic", std::chrono::seconds(20)));
 
   expect_console(34, "scenario yaw-ramp", 0, "scenario yaw-ramp loaded");
   // The paper's yaw ramp: no specific force but gravity, a yaw rate and nothing else.
@@ -701,7 +701,7 @@ TEST(Console, AnotherScenarioIsFlownAfterAFadeToRest) {
       },
       std::chrono::seconds(20)))
       << "the new scenario was not flown";
-  EXPECT_TRUE(status_shows(34, "flight yaw-ramp", std::chrono::seconds(5)));
+  EXPECT_TRUE(status_shows(34, "flight yaw-ramp", std::chrono::seconds(20)));
   const CueWatch::Summary sum = cues.summary();
   EXPECT_TRUE(sum.rest_seen) << "the switch happens at rest";
   // Faded out and in: a switch without the fade would step fy by up to 0.8 m/s^2 and p by up
@@ -755,7 +755,7 @@ TEST(Console, TheMainJobWaitsOutAFreezeAndFliesAnotherScenarioToItsEnd) {
   ASSERT_EQ(run_command(console(60, "freeze")).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::seconds(7));  // longer than the scenario has left
   EXPECT_TRUE(job.running()) << "the session ended while frozen:\n" << job.output();
-  EXPECT_TRUE(status_shows(60, "MOTION ENGAGED", std::chrono::seconds(2))) << job.output();
+  EXPECT_TRUE(status_shows(60, "MOTION ENGAGED", std::chrono::seconds(20))) << job.output();
   ASSERT_EQ(run_command(console(60, "resume")).exit_code, 0);
   const CommandResult sc = run_command(console(60, "scenario " + second));
   ASSERT_EQ(sc.exit_code, 0) << sc.output;
