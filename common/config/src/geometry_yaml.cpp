@@ -35,7 +35,7 @@ platform::Geometry parse_geometry(const std::string& text, const std::string& so
   const YAML::Node& root = doc.root();
   doc.reject_unknown(root,
                      {"name", "base_joints_m", "platform_joints_m", "actuator", "pilot_head_m",
-                      "servo", "profile", "command_timeout_s", "first_command_timeout_s"},
+                      "servo", "profile", "command_timeout_s", "first_command_timeout_s", "driver"},
                      "");
   platform::Geometry g;
   g.name = doc.name(root, "name", "name");

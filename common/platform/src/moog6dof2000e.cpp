@@ -155,7 +155,7 @@ bool Envelope::inside(const std::array<float, 6>& v) const {
 }
 
 Emulator::Emulator(const Options& o) : opt_(o), pos_(o.envelope.neutral), target_(pos_) {
-  pos_[2] = o.envelope.lo[2];  // parked: at the bottom of its heave
+  pos_[2] = o.envelope.hi[2];  // parked: settled (heave positive down: 0 at the bottom)
   target_ = pos_;
 }
 
@@ -231,7 +231,7 @@ Response Emulator::step(double now_s) {
     fault(kFaultWatchdog);
   // Where it goes: up to neutral over the engage, down to its park over the park.
   std::array<float, 6> parked = opt_.envelope.neutral;
-  parked[2] = opt_.envelope.lo[2];
+  parked[2] = opt_.envelope.hi[2];
   std::array<float, 6> goal = have_target_ ? target_ : opt_.envelope.neutral;
   const auto along = [&](double span, bool rising) {
     const double u = std::clamp(1 - (until_ - now_s) / span, 0.0, 1.0);

@@ -62,7 +62,7 @@ double smoothstep5(double u) {
 }  // namespace
 
 MotionBase::MotionBase(const Geometry& g, ActuatorDriver& driver)
-    : g_(g), driver_(driver), fk_(g), cmd_fk_(g) {
+    : g_(g), driver_(driver), fk_(g), cmd_fk_(g), park_(park_lengths(g)) {
   lim_.max_velocity = g.max_velocity;
   lim_.max_acceleration = g.max_acceleration;
   lim_.jerk = g.profile.brake_jerk;
@@ -125,6 +125,14 @@ bool MotionBase::engage(std::string* why) {
     if (why) *why = "emergency stop latched: reset first";
     return false;
   }
+  if (!st_.feedback.healthy) {  // a base that reports a fault, or is silent
+    if (why) *why = st_.feedback.fault.empty() ? "driver reports a fault" : st_.feedback.fault;
+    return false;
+  }
+  if (st_.feedback.motion == DriverMotion::kOwnMotion && st_.mode == Mode::kParked) {
+    if (why) *why = "the base is still moving on its own";
+    return false;
+  }
   if (st_.mode != Mode::kParked) {
     if (why) *why = std::string("cannot engage from ") + mode_name(st_.mode);
     return false;
@@ -134,15 +142,17 @@ bool MotionBase::engage(std::string* why) {
   order_ = StreamOrder{};
   cmd_age_ = 0;
   start_profile({g_.neutral});
+  driver_.engage();
   return true;
 }
 
-void MotionBase::settle(Mode mode) {
-  // From ENGAGED: back to neutral, then down. From ENGAGING (below neutral): straight down.
-  const bool via_neutral = st_.mode == Mode::kEngaged;
+void MotionBase::settle(Mode mode, bool direct) {
+  // From ENGAGED: back to neutral, then down. From ENGAGING (below neutral), or direct (a base
+  // that parks itself, on an emergency stop): straight down.
+  const bool via_neutral = st_.mode == Mode::kEngaged && !direct;
   st_.mode = mode;
-  start_profile(via_neutral ? std::vector<Lengths>{g_.neutral, park_lengths(g_)}
-                            : std::vector<Lengths>{park_lengths(g_)});
+  start_profile(via_neutral ? std::vector<Lengths>{g_.neutral, park_}
+                            : std::vector<Lengths>{park_});
 }
 
 bool MotionBase::park(std::string* why) {
@@ -156,7 +166,11 @@ bool MotionBase::park(std::string* why) {
 
 void MotionBase::emergency_stop(bool latch) {
   st_.emergency = st_.emergency || latch;
-  park();
+  // A base that parks itself is told at once: its own controlled descent, from where it is.
+  if (driver_.parks_itself() && (st_.mode == Mode::kEngaging || st_.mode == Mode::kEngaged))
+    settle(Mode::kSettling, /*direct=*/true);
+  else
+    park();
 }
 
 bool MotionBase::reset_fault(std::string* why) {
@@ -166,6 +180,7 @@ bool MotionBase::reset_fault(std::string* why) {
       return false;
     }
     st_.emergency = false;  // at rest, parked: the stop is reset
+    driver_.reset();
     return true;
   }
   if (st_.mode != Mode::kFault || !targets_.empty()) {
@@ -175,6 +190,7 @@ bool MotionBase::reset_fault(std::string* why) {
   st_.mode = Mode::kParked;
   st_.fault.clear();
   st_.emergency = false;
+  driver_.reset();  // a base's own latched faults too
   return true;
 }
 
@@ -233,6 +249,23 @@ void MotionBase::command(const BaseCommand& c) {
   have_cmd_ = true;
   order_.take(c.sample_time, c.epoch);
   cmd_age_ = 0;
+}
+
+void MotionBase::follow_driver() {
+  // The reference holds at the measured lengths, at rest: the profile that runs once the base
+  // follows again (to neutral, when it is engaged) starts where the base is.
+  for (std::size_t i = 0; i < kNumActuators; ++i) {
+    const double x = st_.feedback.length[i];
+    ref_[i] = {std::isfinite(x) ? std::clamp(x, g_.min_length, g_.max_length) : ref_[i].x, 0, 0};
+  }
+  braking_ = planned_ = false;
+  if (st_.mode == Mode::kEngaging) return;  // the base rises on its own: wait for it
+  // Settling, and the base does not follow (it faulted, or it parks itself): its own descent.
+  if (targets_.size() != 1 || targets_.front() != park_) targets_.assign(1, park_);
+  driver_.park();
+  if (st_.feedback.motion != DriverMotion::kParked) return;
+  targets_.clear();
+  if (st_.mode == Mode::kSettling) st_.mode = Mode::kParked;
 }
 
 bool MotionBase::in_stroke(const Lengths& l) const {
@@ -309,12 +342,22 @@ const BaseStatus& MotionBase::step(double dt) {
   const bool feedback_ok =
       st_.feedback.healthy && finite(st_.feedback.length) && finite(st_.feedback.velocity);
   if (!feedback_ok && st_.mode != Mode::kFault && st_.mode != Mode::kParked)
-    fault(st_.feedback.healthy ? "driver feedback not finite" : "driver reports a fault");
+    fault(st_.feedback.healthy         ? "driver feedback not finite"
+          : st_.feedback.fault.empty() ? "driver reports a fault"
+                                       : st_.feedback.fault);
+  if (st_.mode == Mode::kEngaged && st_.feedback.motion != DriverMotion::kFollows)
+    fault("the base stopped following its setpoints");
 
   if (st_.mode == Mode::kEngaged) {
     follow(dt);
-  } else if (!targets_.empty()) {
-    run_profile(dt);  // ENGAGING, SETTLING, or FAULT still settling
+  } else if (!targets_.empty()) {  // ENGAGING, SETTLING, or FAULT still settling
+    const bool own_park =
+        driver_.parks_itself() && st_.mode != Mode::kEngaging && targets_.front() == park_;
+    if (own_park) driver_.park();  // the descent is the base's own
+    if (own_park || st_.feedback.motion != DriverMotion::kFollows)
+      follow_driver();
+    else
+      run_profile(dt);
   }
   bool clamped = false;
   for (std::size_t i = 0; i < kNumActuators; ++i) {

@@ -139,10 +139,11 @@ TEST(MoogEmulator, EngagesAfterItsEngageTimeFollowsAndParks) {
   Host h(quick());
   h.run(0.5, Command::kDofMode);
   EXPECT_EQ(h.last.state, State::kIdle);
-  EXPECT_NEAR(h.last.feedback[2], -0.4572f, 1e-6) << "parked at the bottom of its heave";
+  EXPECT_NEAR(h.last.feedback[2], 0.0f, 1e-6) << "settled: heave is positive down, 0 at the bottom";
   h.run(1.0, Command::kStart);
   EXPECT_EQ(h.last.state, State::kStandby) << "still rising";
-  EXPECT_GT(h.last.feedback[2], -0.4572f);
+  EXPECT_LT(h.last.feedback[2], 0.0f);
+  EXPECT_GT(h.last.feedback[2], -0.2286f);
   h.run(1.2, Command::kStart);
   EXPECT_EQ(h.last.state, State::kEngaged);
   EXPECT_NEAR(h.last.feedback[2], -0.2286f, 0.01);
@@ -172,7 +173,7 @@ TEST(MoogEmulator, TheWatchdogTheEnvelopeAndTheRangeFaultIt) {
     h.run(3, Command::kStart);
     h.run(0.1, Command::kNewPosition, [](double) {
       auto v = Envelope{}.neutral;
-      v[2] = 0.01f;  // above its top
+      v[2] = 0.01f;  // below its bottom (heave positive down)
       return v;
     });
     EXPECT_EQ(fault_names(h.last.faults), "ENVELOPE");

@@ -88,6 +88,8 @@ std::array<std::uint8_t, kResponseBytes> encode(const Response& r);
 
 // The base's envelope in DOF mode, about its neutral (public description: x and y +-0.381 m,
 // heave 0 to -0.4572 m with neutral at -0.2286, roll and yaw +-0.50605 rad, pitch +-0.57585).
+// Heave is positive down, as the aircraft axes MCIS works in (it adds -0.2286 to its z-down
+// output to reach the base's neutral): 0 is the bottom, where the base settles when parked.
 struct Envelope {
   std::array<float, 6> lo{-0.50605f, -0.57585f, -0.4572f, -0.381f, -0.50605f, -0.381f};
   std::array<float, 6> hi{0.50605f, 0.57585f, 0.0f, 0.381f, 0.50605f, 0.381f};

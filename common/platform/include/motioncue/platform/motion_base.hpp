@@ -20,6 +20,13 @@
 // kMinStep, above command_timeout) moves nothing, writes nothing and faults the base. The setpoint
 // written is always finite and inside the stroke: the last clamp that guarantees it is counted (it
 // never acts unless something above is wrong). Time comes in as dt; nothing here blocks.
+//
+// A base that runs its own sequence (DriverMotion) is told what happens and waited for: ENGAGING
+// holds the reference at the measured lengths while the base rises on its own, and profiles to
+// neutral once it follows; settling lets it park itself once the reference is back at neutral
+// (at once on an emergency stop, or when it stops following: a fault it found), and PARKED comes
+// when it says it is parked. An engage is refused while the driver reports a fault (a silent
+// base, a latched fault) or the base still moves on its own; a reset resets the driver too.
 #pragma once
 
 #include <cstdint>
@@ -46,19 +53,38 @@ const char* mode_name(Mode m);
 // Where the base rests when parked: every actuator park_margin above its minimum length.
 Lengths park_lengths(const Geometry& g);
 
+// What the base does with the setpoints written. A simulated base follows them always; a base
+// that runs its own sequence (a MOOG 6DOF2000E rises to neutral on its own when engaged and
+// settles on its own when parked) follows them only while it is engaged.
+enum class DriverMotion : std::uint8_t {
+  kFollows,    // follows each setpoint written
+  kOwnMotion,  // moving on its own (engaging, parking): the setpoints are not followed
+  kParked,     // at rest on its own, parked: the setpoints are not followed
+};
+
 struct DriverFeedback {
   Lengths length{};    // m: measured
   Lengths velocity{};  // m/s: measured
   bool healthy = true;
+  DriverMotion motion = DriverMotion::kFollows;
+  std::string fault;  // when not healthy: what the driver found ("base fault: ESTOP", ...)
 };
 
-// What a motion-base driver implements: the simulated base here, hardware later. write() is
-// called once per servo tick with the setpoint; a hardware driver sends it and ignores dt.
+// What a motion-base driver implements: the simulated base, a MOOG 6DOF2000E, a hobby controller.
+// write() is called once per servo tick with the setpoint and the tick's dt; it never blocks.
+// A driver whose base runs its own sequence is told what the motion base does: engage() when it
+// engages, park() when it settles to park (also at once on an emergency stop), reset() when a
+// fault is reset. A driver that follows every setpoint ignores them.
 class ActuatorDriver {
  public:
   virtual ~ActuatorDriver() = default;
   virtual void write(const Lengths& setpoint, double dt) = 0;
-  virtual DriverFeedback read() const = 0;
+  virtual const DriverFeedback& read() const = 0;
+  virtual void engage() {}
+  virtual void park() {}
+  virtual void reset() {}
+  // Whether the base parks itself (the motion base then leaves the descent to it).
+  virtual bool parks_itself() const { return false; }
 };
 
 // Each actuator a second-order position servo with velocity and acceleration saturation.
@@ -66,7 +92,7 @@ class SimulatedDriver final : public ActuatorDriver {
  public:
   SimulatedDriver(const Geometry& g, const Lengths& initial);
   void write(const Lengths& setpoint, double dt) override;
-  DriverFeedback read() const override { return fb_; }
+  const DriverFeedback& read() const override { return fb_; }
 
  private:
   const Geometry& g_;
@@ -133,8 +159,9 @@ class MotionBase {
   void start_profile(const std::vector<Lengths>& targets);
   void run_profile(double dt);
   void fault(const std::string& why);
-  void settle(Mode mode);
+  void settle(Mode mode, bool direct = false);
   void watch_commands();
+  void follow_driver();  // the base moves on its own: the reference holds where it is
   void follow(double dt);
   bool in_stroke(const Lengths& l) const;
   bool forms_pose(const Lengths& l);
@@ -149,6 +176,7 @@ class MotionBase {
   ReferenceLimits lim_;
   std::array<RefState, kNumActuators> ref_{};  // the reference written to the driver
   std::vector<Lengths> targets_;               // profile segments still to run
+  Lengths park_{};                             // park_lengths(g_): the last segment of a settle
   bool braking_ = false;                       // bringing the reference to rest first
   bool planned_ = false;                       // the profile for targets_.front() is planned
   Profile profile_;
