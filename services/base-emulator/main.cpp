@@ -38,13 +38,17 @@ std::uint32_t fault_bit(const std::string& name) {
 struct Injection {
   std::uint32_t bit;
   double after_s;
+  bool from_engaged;  // NAME@engaged+S: counted from the first time the base is ENGAGED
 };
 std::optional<Injection> injection(const cli::Args& args) {
   if (!args.has("--fault")) return std::nullopt;
   const std::string v = args.get("--fault");
   const auto at = v.find('@');
-  if (at == std::string::npos) throw cli::UsageError("--fault needs NAME@SECONDS");
-  return Injection{fault_bit(v.substr(0, at)), std::stod(v.substr(at + 1))};
+  if (at == std::string::npos) throw cli::UsageError("--fault needs NAME@S or NAME@engaged+S");
+  std::string when = v.substr(at + 1);
+  const bool engaged = when.rfind("engaged+", 0) == 0;
+  if (engaged) when = when.substr(8);
+  return Injection{fault_bit(v.substr(0, at)), std::stod(when), engaged};
 }
 
 int bound_socket(const std::string& listen) {
@@ -82,7 +86,9 @@ int run(int argc, char** argv) {
       .option("--engage-s", "S", "ENGAGE or START to ENGAGED", "11")
       .option("--park-s", "S", "PARK to IDLE", "5")
       .option("--watchdog-s", "S", "engaged, no command for this long faults the base", "0.1")
-      .option("--fault", "NAME@S", "latch the fault NAME S seconds after the first frame")
+      .option("--fault", "NAME@S",
+              "latch the fault NAME S seconds after the first frame (NAME@engaged+S: after the "
+              "base first reported ENGAGED)")
       .option("--record", "FILE.csv", "every frame received, with the answer")
       .option("--seconds", "S", "stop after this long (0: until stopped)", "0")
       .range("--engage-s", 0, 60, "s")
@@ -108,7 +114,7 @@ int run(int argc, char** argv) {
   std::printf("%s: listening on %s\n", kName, args.get("--listen").c_str());
   std::fflush(stdout);
   const std::int64_t start = runtime::monotonic_ns();
-  double first = -1;
+  double first = -1, engaged = -1;
   bool injected = false;
   std::uint8_t buf[2048];
   while (!runtime::stop_requested()) {
@@ -124,7 +130,9 @@ int run(int argc, char** argv) {
     const ssize_t n = ::recvfrom(fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
     if (n < 0) continue;
     if (first < 0) first = now;
-    if (inject && !injected && now - first >= inject->after_s) {
+    if (engaged < 0 && base.state() == moog::State::kEngaged) engaged = now;
+    const double since = inject && inject->from_engaged ? engaged : first;
+    if (inject && !injected && since >= 0 && now - since >= inject->after_s) {
       base.inject(inject->bit);
       injected = true;
     }

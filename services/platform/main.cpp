@@ -1,4 +1,6 @@
-// motioncue-platform: motion-base I/O with the simulated base (the default driver).
+// motioncue-platform: motion-base I/O, on the simulated base (the default driver) or a MOOG
+// 6DOF2000E over UDP (--driver moog6dof2000e, or the geometry file's driver section: its frames
+// at 60 Hz from the servo loop, non-blocking, see platform::MoogDriver).
 //
 // Its own servo loop at --rate (default 1 kHz) on absolute deadlines. It never waits on DDS:
 // the readers' threads hand it commands and its side of each hand-off only try_locks
@@ -24,19 +26,23 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
+#include "motioncue/config/driver_yaml.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/service/udp_link.hpp"
 #include "motioncue/stages/platform_servo.hpp"
 #include "motioncue/text/quote.hpp"
 
@@ -87,13 +93,45 @@ class StopInput {
 struct Config {
   double rate, state_rate;
   platform::Geometry geometry;
+  config::DriverConfig driver;  // the geometry file's section, overridden by the options
 };
 Config load(const cli::Args& args) {
-  Config c{args.get_double("--rate"), args.get_double("--state-rate"), {}};
+  Config c{args.get_double("--rate"), args.get_double("--state-rate"), {}, {}};
   if (!(c.state_rate >= c.rate / 8 && c.state_rate <= c.rate))  // at most 8 taken per state
     args.fail("--state-rate", "must be in [--rate / 8, --rate] Hz");
   c.geometry = config::load_geometry(args.get("--geometry"));
+  c.driver = config::load_driver(args.get("--geometry"));
+  if (args.has("--driver")) c.driver.kind = args.get("--driver");
+  if (c.driver.kind != "simulated" && c.driver.kind != "moog6dof2000e")
+    args.fail("--driver", "must be simulated or moog6dof2000e");
+  for (const char* o : {"--base", "--bind"}) {
+    if (!args.has(o)) continue;
+    if (!config::is_ipv4_endpoint(args.get(o))) args.fail(o, "must be ADDR:PORT (IPv4)");
+    (std::string(o) == "--base" ? c.driver.base : c.driver.bind) = args.get(o);
+  }
+  if (c.driver.kind == "moog6dof2000e" && c.driver.base.empty())
+    args.fail("--base", "the moog6dof2000e driver needs the base's ADDR:PORT");
   return c;
+}
+
+// The driver the configuration names, on its link (none for the simulated base).
+struct Driver {
+  std::unique_ptr<service::UdpLink> link;
+  std::unique_ptr<platform::ActuatorDriver> driver;
+  platform::MoogDriver* moog = nullptr;
+};
+Driver make_driver(const Config& c) {
+  Driver d;
+  if (c.driver.kind == "moog6dof2000e") {
+    d.link = std::make_unique<service::UdpLink>(c.driver.base, c.driver.bind);
+    auto m = std::make_unique<platform::MoogDriver>(c.geometry, *d.link, c.driver.moog);
+    d.moog = m.get();
+    d.driver = std::move(m);
+  } else {
+    d.driver =
+        std::make_unique<platform::SimulatedDriver>(c.geometry, platform::park_lengths(c.geometry));
+  }
+  return d;
 }
 
 // The servo loop never waits on DDS. The readers' threads hand it the newest actuator command
@@ -111,6 +149,8 @@ class PlatformNode {
   PlatformNode(const PlatformNode&) = delete;
   PlatformNode& operator=(const PlatformNode&) = delete;
   void run();  // the servo loop, until a stop is requested
+  // A base that parks itself is parked before the process ends (not left to its watchdog).
+  void park_before_exit();
   void report() const;
 
  private:
@@ -142,6 +182,7 @@ class PlatformNode {
   void take_actuator_command();                             // 2
   const platform::BaseStatus& step_base(std::int64_t now);  // 3
   void publish_state(const platform::BaseStatus& bs);       // 4
+  void say_driver();  // a change of the base's own state (a driver with a sequence)
   // A line for the log thread, formatted into a fixed buffer (no allocation: the servo loop
   // says it). Formats are checked at compile time (FMT_STRING); a longer line is cut.
   template <typename... A>
@@ -158,7 +199,7 @@ class PlatformNode {
   const double dt_;
   const std::int64_t period_ns_;
   const unsigned long long state_ticks_;
-  platform::SimulatedDriver driver_;
+  Driver driver_;
   stages::PlatformServo servo_;
   service::Handoff<Arrived> cmd_box_{1};
   service::Handoff<Motion> motion_box_{16};
@@ -178,6 +219,8 @@ class PlatformNode {
   msg::PlatformState st_;
   unsigned long long seq_ = 0, received_ = 0, overruns_ = 0, last_state_tick_ = 0;
   std::uint32_t unseen_mask_ = 0;
+  std::tuple<platform::MoogDriver::Phase, platform::moog::State, std::uint32_t, bool> said_driver_{
+      platform::MoogDriver::Phase::kComms, platform::moog::State::kPowerUp, 0, true};
   std::int64_t deadline_ = 0, last_now_ = 0;
   // Declared after all they use, so that they stop first.
   bus::Reader<msg::ActuatorCommand, msg::ActuatorCommandPubSubType> cmd_in_;
@@ -191,8 +234,8 @@ PlatformNode::PlatformNode(cli::Args& args, const Config& cfg)
       dt_(1.0 / cfg.rate),
       period_ns_(static_cast<std::int64_t>(1e9 / cfg.rate)),
       state_ticks_(static_cast<unsigned long long>(std::lround(cfg.rate / cfg.state_rate))),
-      driver_(cfg_.geometry, platform::park_lengths(cfg_.geometry)),
-      servo_(cfg_.geometry, driver_),
+      driver_(make_driver(cfg_)),
+      servo_(cfg_.geometry, *driver_.driver),
       arbiter_(static_cast<std::int64_t>(cfg_.geometry.command_timeout * 1e9)),
       realtime_(args, kName),  // before the participant
       part_(service::participant_options(args, kName)),
@@ -337,6 +380,7 @@ const platform::BaseStatus& PlatformNode::step_base(std::int64_t now) {
   const double gap = static_cast<double>(now - last_now_) * 1e-9;
   last_now_ = now;
   const platform::BaseStatus& bs = servo_.step(gap > cfg_.geometry.command_timeout ? gap : dt_);
+  if (driver_.moog) say_driver();
   if (servo_.mode_changed()) {
     const bool fault = bs.mode == platform::Mode::kFault;
     say(FMT_STRING("{}: {} -> {}{}{:.100}{}"), kName, platform::mode_name(servo_.mode_before()),
@@ -344,6 +388,18 @@ const platform::BaseStatus& PlatformNode::step_base(std::int64_t now) {
         fault ? ")" : "");
   }
   return bs;
+}
+
+void PlatformNode::say_driver() {
+  const platform::MoogDriver& m = *driver_.moog;
+  const auto key = std::make_tuple(m.phase(), m.base_state(), m.base_faults(), m.heard());
+  if (key == said_driver_) return;
+  said_driver_ = key;
+  say(FMT_STRING("{}: base {}{}, faults {}, driver {}"), kName,
+      m.heard() ? platform::moog::state_name(m.base_state()) : "not heard from",
+      m.heard() ? "" : " yet",
+      m.base_faults() ? platform::moog::fault_names(m.base_faults()) : "none",
+      platform::phase_name(m.phase()));
 }
 
 void PlatformNode::publish_state(const platform::BaseStatus& bs) {
@@ -370,6 +426,31 @@ void PlatformNode::publish_state(const platform::BaseStatus& bs) {
   st_.command_gap_ticks(0);
 }
 
+void PlatformNode::park_before_exit() {
+  if (!driver_.moog) return;  // the simulated base stops where it is
+  const platform::MotionBase& b = servo_.base();
+  const auto parked = [&] {
+    return b.status().mode == platform::Mode::kParked ||
+           (b.status().mode == platform::Mode::kFault &&
+            b.status().feedback.motion == platform::DriverMotion::kParked);
+  };
+  if (parked()) return;
+  std::printf("%s: parking the base before exit\n", kName);
+  std::fflush(stdout);
+  servo_.base().park();
+  const std::int64_t give_up =
+      runtime::monotonic_ns() +
+      static_cast<std::int64_t>((cfg_.driver.moog.park_timeout_s + 5) * 1e9);
+  while (!parked() && runtime::monotonic_ns() < give_up) {
+    const std::int64_t now = wait_for_tick();
+    servo_.begin_tick();
+    const platform::BaseStatus& bs = step_base(now);
+    if (servo_.mode_changed() || servo_.tick() - last_state_tick_ >= state_ticks_)
+      publish_state(bs);
+  }
+  std::printf("%s: base %s at exit\n", kName, parked() ? "parked" : "NOT parked (gave up)");
+}
+
 void PlatformNode::report() const {
   if (foreign_ > 0)
     std::printf("%s: %llu actuator commands from a second writer dropped\n", kName,
@@ -394,11 +475,21 @@ void PlatformNode::report() const {
       static_cast<unsigned long long>(fin.brake_overrides), platform::mode_name(fin.mode));
   if (state_out_.failures() > 0)
     std::printf("%s: %llu state writes failed\n", kName, state_out_.failures());
+  if (const platform::MoogDriver* m = driver_.moog) {
+    const auto& c = m->counts();
+    std::printf(
+        "%s: base: %llu frames sent (%llu failed), %llu responses taken; refused: %llu of a "
+        "wrong size, %llu undecodable, %llu implausible, %llu state jumps, %llu from another "
+        "sender; %llu frames held inside the envelope, %llu poses not solved\n",
+        kName, c.frames, c.send_failures, c.responses, c.wrong_size, c.undecodable, c.implausible,
+        c.state_jumps, driver_.link->foreign(), c.envelope_clamps, c.unsolved);
+  }
 }
 
 int run(cli::Args& args) {
   PlatformNode node(args, load(args));
   node.run();
+  node.park_before_exit();
   node.report();
   return 0;
 }
@@ -407,7 +498,9 @@ int run(cli::Args& args) {
 
 int main(int argc, char** argv) {
   return service::service_main(
-      argc, argv, kName, "Motion-base I/O: the simulated six-actuator base and its safety modes.",
+      argc, argv, kName,
+      "Motion-base I/O: the six-actuator base (simulated, or a MOOG 6DOF2000E) and its safety "
+      "modes.",
       [](cli::Args& a) {
         a.option("--geometry", "FILE.yaml", "motion-base geometry, servo and profile limits",
                  service::config_dir() + "/platform/default.yaml")
@@ -416,6 +509,13 @@ int main(int argc, char** argv) {
             .option("--state-rate", "HZ",
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
+            .option("--driver", "KIND",
+                    "simulated or moog6dof2000e (default: the geometry file's driver section, "
+                    "else simulated)")
+            .option("--base", "ADDR:PORT",
+                    "moog6dof2000e: the base's address and port (default: the geometry file's)")
+            .option("--bind", "ADDR:PORT",
+                    "moog6dof2000e: the local address and port to send from (default 0.0.0.0:0)")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
             .option("--stop-input", "FILE",
                     "local stop input (a hardwired button): a file whose first byte is 1 while "

@@ -15,7 +15,7 @@ function(integration_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} motioncue_test_support motioncue_warnings)
   add_dependencies(${name} motioncue-console motioncue-flight motioncue-washout motioncue-actuators
                    motioncue-platform motioncue-supervisor motioncue-record motioncue-offline
-                   motioncue-bench motioncue-flightgear motioncue-suite)
+                   motioncue-bench motioncue-flightgear motioncue-suite motioncue-base-emulator)
   set(props TIMEOUT ${T_TIMEOUT} LABELS integration)
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
@@ -49,3 +49,4 @@ integration_test(test_computers LOCK realtime_load)
 integration_test(test_security LOCK realtime_load)
 integration_test(test_deploy TIMEOUT 120)
 integration_test(test_spoofing)
+integration_test(test_moog_base)

@@ -219,7 +219,7 @@ void MoogDriver::advance_phase() {
     sum_ = {};
     summed_ = 0;
   }
-  if (phase_ != Phase::kEngaging && phase_ != Phase::kEngaged) engage_wanted_ = false;
+  if (phase_ == Phase::kParking) engage_wanted_ = false;  // an engage asked before comms holds
 }
 
 void MoogDriver::engage() {
