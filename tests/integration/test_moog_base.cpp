@@ -12,6 +12,7 @@
 
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
+#include "console_calls.hpp"
 #include "motioncue/dds/participant.hpp"
 #include "motioncue/platform/moog6dof2000e.hpp"
 #include "motioncue/runtime/runtime.hpp"
@@ -22,20 +23,6 @@ namespace motioncue::test {
 namespace {
 
 namespace moog = platform::moog;
-
-std::string console(int domain, const std::string& words) {
-  return bin("motioncue-console") + " --domain " + std::to_string(domain) + " " + words;
-}
-
-bool status_shows(int domain, const std::string& text,
-                  std::chrono::seconds timeout = std::chrono::seconds(60)) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  do {
-    if (run_command(console(domain, "status")).output.find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  } while (std::chrono::steady_clock::now() < end);
-  return false;
-}
 
 std::string port_of(int port) {
   return "127.0.0.1:" + std::to_string(port);

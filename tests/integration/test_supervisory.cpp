@@ -14,6 +14,7 @@
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "config_files.hpp"
+#include "console_calls.hpp"
 #include "csv_table.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/dds/participant.hpp"
@@ -28,26 +29,11 @@ namespace {
 
 const std::string kConfigs = MOTIONCUE_CONFIG_DIR;
 
-std::string console(int domain, const std::string& words) {
-  return bin("motioncue-console") + " --domain " + std::to_string(domain) + " " + words;
-}
-
 // Runs a console subcommand; expects its exit code, and `text` in its output.
 void expect_console(int domain, const std::string& words, int exit_code, const std::string& text) {
   const CommandResult r = run_command(console(domain, words));
   EXPECT_EQ(r.exit_code, exit_code) << words << ": " << r.output;
   EXPECT_NE(r.output.find(text), std::string::npos) << words << ": " << r.output;
-}
-
-// Polls `console status` until its line shows `text`, for up to `timeout`.
-bool status_shows(int domain, const std::string& text,
-                  std::chrono::seconds timeout = std::chrono::seconds(60)) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  do {
-    if (run_command(console(domain, "status")).output.find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  } while (std::chrono::steady_clock::now() < end);
-  return false;
 }
 
 void start_running_suite(Suite& s, const std::vector<std::string>& supervisor_args,
