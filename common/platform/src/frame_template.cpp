@@ -51,6 +51,60 @@ std::int64_t FrameTemplate::code(double value) const {
   return f_.is_signed ? c - (std::int64_t{1} << (f_.bits - 1)) : c;
 }
 
+double FrameTemplate::value_of(std::int64_t code) const {
+  const double span = std::ldexp(1.0, f_.bits) - 1;
+  const double c =
+      static_cast<double>(f_.is_signed ? code + (std::int64_t{1} << (f_.bits - 1)) : code);
+  return f_.lo + (f_.hi - f_.lo) * c / span;
+}
+
+bool FrameTemplate::parse(const std::uint8_t* data, std::size_t size, std::array<double, 6>& values,
+                          std::size_t& used) const {
+  values.fill(0);
+  const std::int64_t lo = f_.is_signed ? -(std::int64_t{1} << (f_.bits - 1)) : 0;
+  const std::int64_t hi = lo + (std::int64_t{1} << f_.bits) - 1;
+  std::size_t at = 0;
+  for (const Piece& p : pieces_) {
+    if (p.field < 0) {
+      if (size - at < p.bytes.size() ||
+          !std::equal(p.bytes.begin(), p.bytes.end(), data + at,
+                      [](char a, std::uint8_t b) { return static_cast<std::uint8_t>(a) == b; }))
+        return false;
+      at += p.bytes.size();
+      continue;
+    }
+    std::int64_t c = 0;
+    if (f_.text) {  // an optional '-', then up to 10 digits
+      const bool neg = at < size && data[at] == '-';
+      std::size_t k = at + (neg ? 1 : 0), digits = 0;
+      for (; k < size && digits < 11 && data[k] >= '0' && data[k] <= '9'; ++k, ++digits)
+        c = 10 * c + (data[k] - '0');
+      if (digits == 0 || digits > 10) return false;
+      c = neg ? -c : c;
+      at = k;
+    } else {
+      const std::size_t n = static_cast<std::size_t>(f_.bits / 8);
+      if (size - at < n) return false;
+      std::uint64_t u = 0;
+      for (std::size_t k = 0; k < n; ++k)
+        u |= std::uint64_t{data[at + k]} << (8 * (f_.big_endian ? n - 1 - k : k));
+      if (f_.is_signed && (u >> (f_.bits - 1)) & 1) u |= ~std::uint64_t{0} << f_.bits;  // sign
+      c = static_cast<std::int64_t>(u);
+      at += n;
+    }
+    if (c < lo || c > hi) return false;
+    values[static_cast<std::size_t>(p.field)] = value_of(c);
+  }
+  used = at;
+  return true;
+}
+
+std::vector<std::uint8_t> FrameTemplate::literal() const {
+  std::vector<std::uint8_t> out;
+  for (const Piece& p : pieces_) out.insert(out.end(), p.bytes.begin(), p.bytes.end());
+  return out;
+}
+
 bool FrameTemplate::render(const std::array<double, 6>& values, std::vector<std::uint8_t>& out) {
   out.clear();
   for (double v : values)

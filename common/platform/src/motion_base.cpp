@@ -115,8 +115,9 @@ void MotionBase::run_profile(double dt) {
     st_.mode = Mode::kEngaged;  // at neutral, following once the commands are live
     engaged_t_ = 0;
     live_ = false;
-  } else if (st_.mode == Mode::kSettling) {
-    st_.mode = Mode::kParked;
+  } else {
+    if (st_.mode == Mode::kSettling) st_.mode = Mode::kParked;
+    driver_.parked();  // SETTLING or FAULT: at rest, parked
   }
 }
 
@@ -266,6 +267,7 @@ void MotionBase::follow_driver() {
   if (st_.feedback.motion != DriverMotion::kParked) return;
   targets_.clear();
   if (st_.mode == Mode::kSettling) st_.mode = Mode::kParked;
+  driver_.parked();
 }
 
 bool MotionBase::in_stroke(const Lengths& l) const {

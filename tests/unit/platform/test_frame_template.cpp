@@ -107,5 +107,37 @@ TEST(FrameTemplate, AMistakeInTheTemplateIsNamedByItsPosition) {
   EXPECT_THROW(FrameTemplate("<A1>", empty), std::invalid_argument);
 }
 
+// What a controller reads back: every format parses to the values rendered, within the
+// quantisation; a frame cut short, or with a literal that differs, is no frame.
+TEST(FrameTemplate, AFrameParsesBackToItsValuesWithinTheQuantisation) {
+  const std::array<double, 6> v{0.7, 1.1, 0.9123, 0.8, 1.05, 0.71};
+  for (const bool text : {false, true})
+    for (const bool sign : {false, true})
+      for (const bool big : {false, true})
+        for (const int bits : {8, 16, 24}) {
+          FieldFormat f;
+          f.bits = bits;
+          f.is_signed = sign;
+          f.big_endian = big;
+          f.text = text;
+          f.lo = 0.7;
+          f.hi = 1.1;
+          FrameTemplate t(
+              text ? "A<A1>B<A2>C<A3>D<A4>E<A5>F<A6>X" : "<255><A1><A2><A3><A4><A5><A6>!", f);
+          std::vector<std::uint8_t> out;
+          ASSERT_TRUE(t.render(v, out));
+          out.push_back(42);  // the next frame's first byte
+          std::array<double, 6> back{};
+          std::size_t used = 0;
+          ASSERT_TRUE(t.parse(out.data(), out.size(), back, used)) << bits << text << sign << big;
+          EXPECT_EQ(used, out.size() - 1);
+          const double q = (f.hi - f.lo) / (std::ldexp(1.0, bits) - 1);
+          for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(back[i], v[i], q / 2 + 1e-12);
+          EXPECT_FALSE(t.parse(out.data(), out.size() - 3, back, used)) << "cut short";
+          out[text ? 0 : 0] = 'Z';
+          EXPECT_FALSE(t.parse(out.data(), out.size(), back, used)) << "another literal";
+        }
+}
+
 }  // namespace
 }  // namespace motioncue::platform

@@ -36,9 +36,18 @@ class FrameTemplate {
   // finite: nothing is written then. A value beyond the range is written at its end, and counted.
   bool render(const std::array<double, 6>& values, std::vector<std::uint8_t>& out);
 
-  // The integer a value is written as (clamped into the range).
+  // The integer a value is written as (clamped into the range), and the value a code stands for.
   std::int64_t code(double value) const;
+  double value_of(std::int64_t code) const;
+  // A frame at the start of `data` read back (a controller's side, the emulator's checks): the
+  // six values (a field the template lacks stays 0) and the bytes it took. False when the bytes
+  // are not such a frame (yet): a literal that differs, a field out of its codes, too few bytes.
+  bool parse(const std::uint8_t* data, std::size_t size, std::array<double, 6>& values,
+             std::size_t& used) const;
+  // The same template's bytes when it has no fields (a start or stop string).
+  std::vector<std::uint8_t> literal() const;
   unsigned long long clamped() const { return clamped_; }
+  const FieldFormat& format() const { return f_; }
   std::size_t fields() const { return fields_; }
 
  private:

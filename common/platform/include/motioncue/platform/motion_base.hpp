@@ -74,7 +74,8 @@ struct DriverFeedback {
 // write() is called once per servo tick with the setpoint and the tick's dt; it never blocks.
 // A driver whose base runs its own sequence is told what the motion base does: engage() when it
 // engages, park() when it settles to park (also at once on an emergency stop), reset() when a
-// fault is reset. A driver that follows every setpoint ignores them.
+// fault is reset, parked() when a settle has ended at rest. A driver that follows every setpoint
+// ignores what it does not need.
 class ActuatorDriver {
  public:
   virtual ~ActuatorDriver() = default;
@@ -83,6 +84,9 @@ class ActuatorDriver {
   virtual void engage() {}
   virtual void park() {}
   virtual void reset() {}
+  // The base came to rest parked (a settle ended, in PARKED or FAULT): a controller that takes a
+  // stop string is sent it now.
+  virtual void parked() {}
   // Whether the base parks itself (the motion base then leaves the descent to it).
   virtual bool parks_itself() const { return false; }
 };
