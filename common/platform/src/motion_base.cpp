@@ -182,6 +182,7 @@ bool MotionBase::reset_fault(std::string* why) {
     }
     st_.emergency = false;  // at rest, parked: the stop is reset
     driver_.reset();
+    st_.feedback = driver_.read();
     return true;
   }
   if (st_.mode != Mode::kFault || !targets_.empty()) {
@@ -192,6 +193,7 @@ bool MotionBase::reset_fault(std::string* why) {
   st_.fault.clear();
   st_.emergency = false;
   driver_.reset();  // a base's own latched faults too
+  st_.feedback = driver_.read();
   return true;
 }
 
