@@ -27,7 +27,7 @@ target_link_libraries(motioncue-fg-figures PRIVATE motioncue_flightgear motioncu
 target_compile_definitions(motioncue-fg-figures PRIVATE MOTIONCUE_CONFIG_DIR="${MOTIONCUE_CONFIG_DIR}")
 
 # A stand-in MOOG 6DOF2000E base (its side of the protocol), for users without hardware and tests.
-add_executable(motioncue-base-emulator base-emulator/main.cpp)
+add_executable(motioncue-base-emulator base-emulator/main.cpp base-emulator/controller.cpp)
 target_link_libraries(motioncue-base-emulator PRIVATE motioncue_platform motioncue_cli motioncue_runtime
-                                                      motioncue_warnings)
+                                                      motioncue_config motioncue_warnings)
 install(TARGETS motioncue-base-emulator RUNTIME DESTINATION bin)

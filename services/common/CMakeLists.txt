@@ -5,7 +5,7 @@
 #                          described (the console);
 #  motioncue_recorder      every topic to CSV (motioncue-record and motioncue-suite).
 add_library(motioncue_service STATIC src/service.cpp src/realtime.cpp src/convert.cpp
-                                     src/match_watch.cpp src/shm_reclaim.cpp src/udp_link.cpp)
+                                     src/match_watch.cpp src/shm_reclaim.cpp src/udp_link.cpp src/serial_port.cpp)
 add_library(motioncue::service ALIAS motioncue_service)
 target_include_directories(motioncue_service PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_compile_definitions(motioncue_service PRIVATE

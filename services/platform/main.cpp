@@ -41,6 +41,7 @@
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
+#include "motioncue/service/serial_port.hpp"
 #include "motioncue/service/service.hpp"
 #include "motioncue/service/udp_link.hpp"
 #include "motioncue/stages/platform_servo.hpp"
@@ -102,8 +103,18 @@ Config load(const cli::Args& args) {
   c.geometry = config::load_geometry(args.get("--geometry"));
   c.driver = config::load_driver(args.get("--geometry"));
   if (args.has("--driver")) c.driver.kind = args.get("--driver");
-  if (c.driver.kind != "simulated" && c.driver.kind != "moog6dof2000e")
-    args.fail("--driver", "must be simulated or moog6dof2000e");
+  if (c.driver.kind != "simulated" && c.driver.kind != "moog6dof2000e" &&
+      c.driver.kind != "template")
+    args.fail("--driver", "must be simulated, moog6dof2000e or template");
+  if (args.has("--output")) {
+    const std::string o = args.get("--output");
+    if (o.rfind("serial:", 0) != 0 &&
+        (o.rfind("udp:", 0) != 0 || !config::is_ipv4_endpoint(o.substr(4))))
+      args.fail("--output", "must be serial:PATH or udp:ADDR:PORT (IPv4)");
+    c.driver.output = o;
+  }
+  if (c.driver.kind == "template" && c.driver.frame.empty())
+    args.fail("--driver", "template: the geometry file has no driver.template section");
   for (const char* o : {"--base", "--bind"}) {
     if (!args.has(o)) continue;
     if (!config::is_ipv4_endpoint(args.get(o))) args.fail(o, "must be ADDR:PORT (IPv4)");
@@ -117,8 +128,10 @@ Config load(const cli::Args& args) {
 // The driver the configuration names, on its link (none for the simulated base).
 struct Driver {
   std::unique_ptr<service::UdpLink> link;
+  std::unique_ptr<platform::ByteSink> sink;
   std::unique_ptr<platform::ActuatorDriver> driver;
   platform::MoogDriver* moog = nullptr;
+  platform::TemplateDriver* tmpl = nullptr;
 };
 Driver make_driver(const Config& c) {
   Driver d;
@@ -127,6 +140,15 @@ Driver make_driver(const Config& c) {
     auto m = std::make_unique<platform::MoogDriver>(c.geometry, *d.link, c.driver.moog);
     d.moog = m.get();
     d.driver = std::move(m);
+  } else if (c.driver.kind == "template") {
+    d.sink = service::open_output(c.driver.output, c.driver.baud);  // fails fast, named
+    const platform::FieldFormat& f = c.driver.field;
+    auto t = std::make_unique<platform::TemplateDriver>(
+        c.geometry, *d.sink, platform::FrameTemplate(c.driver.start, f),
+        platform::FrameTemplate(c.driver.frame, f), platform::FrameTemplate(c.driver.stop, f),
+        c.driver.tmpl);
+    d.tmpl = t.get();
+    d.driver = std::move(t);
   } else {
     d.driver =
         std::make_unique<platform::SimulatedDriver>(c.geometry, platform::park_lengths(c.geometry));
@@ -427,7 +449,8 @@ void PlatformNode::publish_state(const platform::BaseStatus& bs) {
 }
 
 void PlatformNode::park_before_exit() {
-  if (!driver_.moog) return;  // the simulated base stops where it is
+  if (!driver_.moog && !(driver_.tmpl && driver_.tmpl->started()))
+    return;  // the simulated base stops where it is
   const platform::MotionBase& b = servo_.base();
   const auto parked = [&] {
     return b.status().mode == platform::Mode::kParked ||
@@ -440,7 +463,7 @@ void PlatformNode::park_before_exit() {
   servo_.base().park();
   const std::int64_t give_up =
       runtime::monotonic_ns() +
-      static_cast<std::int64_t>((cfg_.driver.moog.park_timeout_s + 5) * 1e9);
+      static_cast<std::int64_t>((driver_.moog ? cfg_.driver.moog.park_timeout_s + 5 : 60.0) * 1e9);
   while (!parked() && runtime::monotonic_ns() < give_up) {
     const std::int64_t now = wait_for_tick();
     servo_.begin_tick();
@@ -449,6 +472,7 @@ void PlatformNode::park_before_exit() {
       publish_state(bs);
   }
   std::printf("%s: base %s at exit\n", kName, parked() ? "parked" : "NOT parked (gave up)");
+  if (driver_.tmpl) driver_.tmpl->finish();  // the stop string, parked or not
 }
 
 void PlatformNode::report() const {
@@ -484,6 +508,13 @@ void PlatformNode::report() const {
         kName, c.frames, c.send_failures, c.responses, c.wrong_size, c.undecodable, c.implausible,
         c.state_jumps, driver_.link->foreign(), c.envelope_clamps, c.unsolved);
   }
+  if (const platform::TemplateDriver* t = driver_.tmpl) {
+    const auto& c = t->counts();
+    std::printf(
+        "%s: controller: %llu starts, %llu frames, %llu stops; %llu writes refused, %llu frames "
+        "not rendered, %llu values held in range\n",
+        kName, c.starts, c.frames, c.stops, c.failed_writes, c.unrendered, t->clamped());
+  }
 }
 
 int run(cli::Args& args) {
@@ -510,12 +541,14 @@ int main(int argc, char** argv) {
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
             .option("--driver", "KIND",
-                    "simulated or moog6dof2000e (default: the geometry file's driver section, "
-                    "else simulated)")
+                    "simulated, moog6dof2000e or template (default: the geometry file's driver "
+                    "section, else simulated)")
             .option("--base", "ADDR:PORT",
                     "moog6dof2000e: the base's address and port (default: the geometry file's)")
             .option("--bind", "ADDR:PORT",
                     "moog6dof2000e: the local address and port to send from (default 0.0.0.0:0)")
+            .option("--output", "WHERE",
+                    "template: serial:PATH or udp:ADDR:PORT (default: the geometry file's)")
             .flag("--engage", "engage at start (otherwise wait for an ENGAGE motion command)")
             .option("--stop-input", "FILE",
                     "local stop input (a hardwired button): a file whose first byte is 1 while "

@@ -132,4 +132,42 @@ bool FrameTemplate::render(const std::array<double, 6>& values, std::vector<std:
   return true;
 }
 
+FrameReader::FrameReader(const FrameTemplate& start, const FrameTemplate& frame,
+                         const FrameTemplate& stop)
+    : start_(start.literal()), stop_(stop.literal()), frame_(frame) {
+  const FieldFormat& f = frame.format();
+  longest_ =
+      frame.literal().size() + frame.fields() * static_cast<std::size_t>(f.text ? 11 : f.bits / 8);
+}
+
+void FrameReader::feed(const std::uint8_t* data, std::size_t size, std::vector<Event>& out) {
+  buf_.insert(buf_.end(), data, data + size);
+  std::size_t at = 0;
+  while (at < buf_.size()) {
+    const std::uint8_t* p = buf_.data() + at;
+    const std::size_t left = buf_.size() - at;
+    Event e{Kind::kFrame, {}};
+    std::size_t used = 0;
+    const auto is = [&](const std::vector<std::uint8_t>& lit) {
+      return !lit.empty() && left >= lit.size() && std::equal(lit.begin(), lit.end(), p);
+    };
+    if (is(start_)) {
+      out.push_back({Kind::kStart, {}});
+      at += start_.size();
+    } else if (is(stop_)) {
+      out.push_back({Kind::kStop, {}});
+      at += stop_.size();
+    } else if (frame_.parse(p, left, e.values, used) && used > 0) {
+      out.push_back(e);
+      at += used;
+    } else if (left < longest_) {
+      break;  // perhaps a frame not yet whole
+    } else {
+      ++skipped_;
+      ++at;
+    }
+  }
+  buf_.erase(buf_.begin(), buf_.begin() + static_cast<long>(at));
+}
+
 }  // namespace motioncue::platform

@@ -139,5 +139,39 @@ TEST(FrameTemplate, AFrameParsesBackToItsValuesWithinTheQuantisation) {
         }
 }
 
+// A stream read back in chunks of any size: the start, every frame, the stop, in order, with
+// bytes that begin nothing skipped and counted.
+TEST(FrameReader, ReadsStartFramesAndStopFromAStreamInAnyChunks) {
+  FieldFormat f;
+  f.lo = 0.7;
+  f.hi = 1.1;
+  const FrameTemplate start("<1>GO", f), frame("<255><255><A1><A2><A3><A4><A5><A6>", f),
+      stop("<2>END", f);
+  std::vector<std::uint8_t> stream = start.literal(), out;
+  FrameTemplate render = frame;
+  for (int k = 0; k < 50; ++k) {
+    const double x = 0.8 + 0.002 * k;
+    ASSERT_TRUE(render.render({x, x, x, x, x, x}, out));
+    stream.insert(stream.end(), out.begin(), out.end());
+    if (k == 20) stream.insert(stream.end(), {7, 7, 7});  // line noise
+  }
+  const auto end = stop.literal();
+  stream.insert(stream.end(), end.begin(), end.end());
+  for (const std::size_t chunk : {std::size_t{1}, std::size_t{5}, std::size_t{17}, stream.size()}) {
+    FrameReader r(start, frame, stop);
+    std::vector<FrameReader::Event> ev;
+    for (std::size_t at = 0; at < stream.size(); at += chunk)
+      r.feed(stream.data() + at, std::min(chunk, stream.size() - at), ev);
+    ASSERT_EQ(ev.size(), 52u) << "chunks of " << chunk;
+    EXPECT_EQ(ev.front().kind, FrameReader::Kind::kStart);
+    EXPECT_EQ(ev.back().kind, FrameReader::Kind::kStop);
+    for (int k = 0; k < 50; ++k) {
+      ASSERT_EQ(ev[1 + k].kind, FrameReader::Kind::kFrame);
+      EXPECT_NEAR(ev[1 + k].values[3], 0.8 + 0.002 * k, 0.4 / 65535);
+    }
+    EXPECT_EQ(r.skipped(), 3u);
+  }
+}
+
 }  // namespace
 }  // namespace motioncue::platform

@@ -61,4 +61,25 @@ class FrameTemplate {
   unsigned long long clamped_ = 0;
 };
 
+// A controller's side: a byte stream (a serial line, datagrams) read back into the start
+// strings, frames and stop strings it carries. Bytes that begin none of them are skipped and
+// counted; a frame cut short waits for the rest.
+class FrameReader {
+ public:
+  enum class Kind { kStart, kFrame, kStop };
+  struct Event {
+    Kind kind;
+    std::array<double, 6> values{};  // a frame's
+  };
+  FrameReader(const FrameTemplate& start, const FrameTemplate& frame, const FrameTemplate& stop);
+  void feed(const std::uint8_t* data, std::size_t size, std::vector<Event>& out);
+  unsigned long long skipped() const { return skipped_; }
+
+ private:
+  std::vector<std::uint8_t> start_, stop_, buf_;
+  FrameTemplate frame_;
+  std::size_t longest_;  // the longest a frame can be
+  unsigned long long skipped_ = 0;
+};
+
 }  // namespace motioncue::platform

@@ -1,7 +1,10 @@
-// The whole suite with the platform on the MOOG 6DOF2000E driver against the base emulator over
-// UDP on loopback: engage, fly and park with every frame the emulator received inside the
-// envelope at the base's rate; a fault the base finds settles it and the console names it; a
-// killed base faults the platform within the silence bound; the emergency stop parks the base.
+// The whole suite on the real motion-base drivers against motioncue-base-emulator, on loopback.
+// The MOOG 6DOF2000E over UDP: engage, fly and park with every frame the emulator received
+// inside the envelope at the base's rate; a fault the base finds settles it and the console
+// names it; a killed base faults the platform within the silence bound; the emergency stop
+// parks the base. The template driver on a pty pair: the frames read back between the start and
+// the stop string, at the park lengths within the quantisation where the base rests, and a
+// device that is missing or busy refused at once, by name.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -211,6 +214,86 @@ TEST(MoogBase, AKilledBaseFaultsThePlatformWithinTheSilenceBound) {
   EXPECT_GT(after, 0.2);
   EXPECT_LT(after, 0.25 + 1.0 / 60 + 0.5) << "s from the kill to the FAULT state";
   EXPECT_TRUE(status_shows(79, "FAULT", std::chrono::seconds(5)));
+}
+
+// What the controller read, as motioncue-base-emulator --template recorded it.
+struct Read {
+  std::string kind;
+  std::array<double, 6> v{};
+};
+std::vector<Read> read_controller(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<Read> out;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    if (f.size() != 8) continue;
+    Read r;
+    r.kind = f[1];
+    for (std::size_t i = 0; i < 6; ++i) r.v[i] = std::stod(f[2 + i]);
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(TemplateBase, FramesOnAPtyReadBackBetweenStartAndStopAtTheParkLengths) {
+  Suite s(80, "template");
+  const std::string geometry =
+      std::string(MOTIONCUE_CONFIG_DIR) + "/platform/template-arduino-binary.yaml";
+  const std::string pty = s.dir() + "/controller", rec = s.dir() + "/controller.csv";
+  Child& ctl = s.start_program(
+      {bin("motioncue-base-emulator"), "--template", geometry, "--pty", pty, "--record", rec},
+      "controller");
+  ASSERT_TRUE(ctl.wait_for("a controller reading", std::chrono::seconds(20))) << ctl.output();
+  // A missing device and a busy one are refused at once, by name.
+  const CommandResult missing = run_command(bin("motioncue-platform") + " --domain 80 --geometry " +
+                                            geometry + " --output serial:" + s.dir() + "/nothing");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find(s.dir() + "/nothing: cannot open: No such file or directory"),
+            std::string::npos)
+      << missing.output;
+  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+  s.start_ready("platform", {"--geometry", geometry, "--output", "serial:" + pty});
+  const CommandResult busy = run_command(bin("motioncue-platform") + " --domain 80 --geometry " +
+                                         geometry + " --output serial:" + pty);
+  EXPECT_EQ(busy.exit_code, 1);
+  EXPECT_NE(busy.output.find(" is busy: another program holds"), std::string::npos) << busy.output;
+  s.start_ready("actuators", {});
+  s.start_ready("washout", {"--params", washout_config("AW4G")});
+  s.start("flight", {"--scenario", s.periodic_scenario(), "--wait-subscribers", "1", "--repeat"});
+  ASSERT_EQ(run_command(console(80, "engage")).exit_code, 0);
+  ASSERT_TRUE(status_shows(80, "MOTION ENGAGED")) << s.child("platform").output();
+  std::this_thread::sleep_for(std::chrono::seconds(4));  // flying the track
+  ASSERT_EQ(run_command(console(80, "park")).exit_code, 0);
+  ASSERT_TRUE(status_shows(80, "PARKED")) << s.child("platform").output();
+  s.child("platform").stop();
+  ctl.stop();
+  const std::vector<Read> r = read_controller(rec);
+  ASSERT_GT(r.size(), 500u) << "100 frames a second";
+  EXPECT_EQ(r.front().kind, "start");
+  EXPECT_EQ(r.back().kind, "stop");
+  const double lo = 0.722, hi = 1.042, q = (hi - lo) / 65535;
+  const double park = lo + 0.005;  // the geometry's park margin
+  double farthest = 0, largest_step = 0;
+  for (std::size_t k = 1; k + 1 < r.size(); ++k) {
+    ASSERT_EQ(r[k].kind, "frame") << k;
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_GE(r[k].v[i], lo);
+      EXPECT_LE(r[k].v[i], hi);
+      farthest = std::max(farthest, std::abs(r[k].v[i] - park));
+      if (k > 1) largest_step = std::max(largest_step, std::abs(r[k].v[i] - r[k - 1].v[i]));
+    }
+  }
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(r[1].v[i], park, q) << "the first frame: the park lengths, within a step of 2^-16";
+    EXPECT_NEAR(r[r.size() - 2].v[i], park, q) << "the last frame";
+  }
+  EXPECT_GT(farthest, 0.1) << "it rose to neutral and flew";
+  EXPECT_LT(largest_step, 0.5 / 100 + q) << "m a frame: never faster than the base moves";
+  EXPECT_NE(ctl.output().find(" 0 bytes skipped"), std::string::npos) << ctl.output();
 }
 
 }  // namespace
