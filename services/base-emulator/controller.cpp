@@ -107,7 +107,6 @@ int run_controller(const cli::Args& args) {
       for (double v : e.values) rec << "," << v;
       rec << "\n";
     }
-    if (rec) rec.flush();
   }
   std::printf("%s: %llu starts, %llu frames, %llu stops, %llu bytes skipped\n", kName, counts[0],
               counts[1], counts[2], reader.skipped());

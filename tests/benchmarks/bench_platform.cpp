@@ -1,5 +1,6 @@
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -7,6 +8,9 @@
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/platform/actuator_limiter.hpp"
 #include "motioncue/platform/kinematics.hpp"
+#include "motioncue/platform/moog_driver.hpp"
+#include "motioncue/platform/motion_base.hpp"
+#include "motioncue/platform/template_driver.hpp"
 #include "motioncue/washout/washout_filter.hpp"
 
 using namespace motioncue;
@@ -110,3 +114,83 @@ BENCHMARK(inverse_kinematics_with_limiting);
 BENCHMARK(limiting)->Arg(100)->Arg(50)->ArgNames({"amplitude"});
 BENCHMARK(cue_path);
 BENCHMARK(forward_kinematics)->Arg(0)->Arg(1)->ArgNames({"from_neutral"});
+
+// One servo tick of an engaged base following a moving command, on each driver: the simulated
+// base, the MOOG 6DOF2000E (a frame every 1/60 s to a link that answers ENGAGED at once) and the
+// template driver (a 16-bit binary frame every 1/100 s to a sink that takes it).
+namespace drivers {
+
+struct EngagedLink final : DatagramLink {
+  bool send(const std::uint8_t*, std::size_t) override {
+    pending = true;
+    return true;
+  }
+  long receive(std::uint8_t* buf, std::size_t cap) override {
+    if (!pending || cap < moog::kResponseBytes) return -1;
+    pending = false;
+    moog::Response r;
+    r.state = state;
+    r.mode = moog::CommandMode::kDof;
+    r.feedback = moog::Envelope{}.neutral;
+    const auto b = moog::encode(r);
+    std::copy(b.begin(), b.end(), buf);
+    if (state == moog::State::kIdle && ++idle_answers > 3) state = moog::State::kStandby;
+    if (state == moog::State::kStandby && ++standby_answers > 3) state = moog::State::kEngaged;
+    return static_cast<long>(b.size());
+  }
+  bool pending = false;
+  moog::State state = moog::State::kIdle;
+  int idle_answers = 0, standby_answers = 0;
+};
+
+struct NullSink final : ByteSink {
+  bool write(const std::uint8_t*, std::size_t) override { return true; }
+};
+
+void engaged_tick(benchmark::State& state, ActuatorDriver& driver) {
+  const Geometry& g = geometry();
+  MotionBase base(g, driver);
+  base.engage();
+  double t = 0;
+  for (int k = 0; k < 20000 && base.status().mode != Mode::kEngaged; ++k) base.step(0.001);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    t += 0.001;
+    if (k % 2 == 0) {  // a slow sway and roll, as the actuator block would send it
+      Pose p;
+      p.S.y() = 0.05 * std::sin(0.5 * t);
+      p.beta.x() = 0.05 * std::sin(0.7 * t);
+      base.command({inverse_kinematics(g, p), t, false, 1});
+    }
+    ++k;
+    benchmark::DoNotOptimize(base.step(0.001));
+  }
+  if (base.status().mode != Mode::kEngaged)
+    state.SkipWithError(("the base left ENGAGED: " + base.status().fault).c_str());
+}
+
+void servo_tick_simulated(benchmark::State& state) {
+  SimulatedDriver d(geometry(), park_lengths(geometry()));
+  engaged_tick(state, d);
+}
+void servo_tick_moog(benchmark::State& state) {
+  EngagedLink link;
+  MoogDriver d(geometry(), link);
+  engaged_tick(state, d);
+}
+void servo_tick_template(benchmark::State& state) {
+  NullSink sink;
+  FieldFormat f;
+  f.lo = geometry().min_length;
+  f.hi = geometry().max_length;
+  TemplateDriver d(geometry(), sink, FrameTemplate("", f),
+                   FrameTemplate("<255><255><A1><A2><A3><A4><A5><A6>", f), FrameTemplate("", f),
+                   {});
+  engaged_tick(state, d);
+}
+
+}  // namespace drivers
+
+BENCHMARK(drivers::servo_tick_simulated);
+BENCHMARK(drivers::servo_tick_moog);
+BENCHMARK(drivers::servo_tick_template);
