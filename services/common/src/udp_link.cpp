@@ -43,8 +43,8 @@ UdpLink::~UdpLink() {
 }
 
 bool UdpLink::send(const std::uint8_t* data, std::size_t size) {
-  const ssize_t n = ::sendto(fd_, data, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer_),
-                             sizeof peer_);
+  const ssize_t n = ::sendto(fd_, data, size, MSG_DONTWAIT,
+                             reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_);
   return n == static_cast<ssize_t>(size);
 }
 
