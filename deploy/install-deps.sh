@@ -13,6 +13,7 @@ packages=(
   openssl                                                  # deploy/security/make-pki.sh
   libssl-dev libtinyxml2-dev                               # credential diagnostics
   libfmt-dev                                               # formatting into fixed buffers
+  nlohmann-json3-dev libcpp-httplib-dev libjs-dygraphs     # the browser station: JSON, HTTP, plots
   systemd iproute2 util-linux                              # unit checks, namespaces as computers
   python3 python3-matplotlib python3-numpy                 # evaluation plots (motioncue-omct)
 )

@@ -27,5 +27,6 @@ motioncue_test(test_credentials SOURCES dds/test_credentials.cpp LIBS motioncue_
 motioncue_test(test_stages SOURCES stages/test_step_guard.cpp stages/test_washout_stage.cpp
                stages/test_actuator_stage.cpp stages/test_platform_servo.cpp stages/test_stream_order.cpp LIBS motioncue_stages motioncue_config)
 motioncue_test(test_cli SOURCES cli/test_args.cpp LIBS motioncue_cli)
+motioncue_test(test_station SOURCES station/test_api.cpp LIBS motioncue_station)
 motioncue_test(test_flightgear SOURCES flightgear/test_protocol.cpp flightgear/test_bridge.cpp
                LIBS motioncue_flightgear)
