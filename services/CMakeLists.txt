@@ -19,6 +19,13 @@ motioncue_service(motioncue-record record motioncue_recorder)
 motioncue_service(motioncue-suite suite motioncue_recorder)
 motioncue_service(motioncue-bench bench motioncue_offline)
 motioncue_service(motioncue-console console motioncue_console_text motioncue_files fmt::fmt)
+# The instructor station in a browser: cpp-httplib (Debian's, with OpenSSL) over station::Api.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+motioncue_service(motioncue-station station motioncue_station PkgConfig::CPP_HTTPLIB)
+target_compile_definitions(motioncue-station PRIVATE
+  MOTIONCUE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/station/web")
+install(DIRECTORY station/web/ DESTINATION share/motioncue/web)
 
 # The FlightGear bridge's resampling figures (README): motioncue-fg-figures [RECORDING.fgrec].
 add_executable(motioncue-fg-figures flightgear/figures.cpp)
