@@ -39,6 +39,7 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kName = "motioncue-station";
+constexpr int kMaxStreams = 4;  // browsers streaming at once
 
 std::string random_hex(std::size_t bytes) {
   std::random_device rd;  // the system's random source (getrandom)
@@ -350,6 +351,8 @@ class StationNode {
     if (!server_->is_valid())
       throw std::runtime_error("TLS: cannot use " + o_.cert + " and " + o_.key);
     configure();
+    if (!server_->bind_to_port(o_.host.c_str(), o_.port))  // before it says it is ready
+      throw std::runtime_error("cannot listen on " + o_.listen + " (in use?)");
   }
   void run();
 
@@ -388,12 +391,18 @@ station::ApiOptions StationNode::api_options() const {
 
 void StationNode::configure() {
   httplib::Server& s = *server_;
-  s.new_task_queue = [] { return new httplib::ThreadPool(8); };  // bounded threads
+  // Bounded threads: 16, of which streams take at most kMaxStreams (the rest answer requests).
+  s.new_task_queue = [] { return new httplib::ThreadPool(16); };
   s.set_payload_max_length(64 * 1024);
   s.set_read_timeout(5, 0);
   s.set_write_timeout(2, 0);  // a client that does not read is dropped, not waited on
   s.set_keep_alive_max_count(100);
-  s.set_keep_alive_timeout(5);
+  s.set_keep_alive_timeout(2);  // an idle connection gives its thread back soon
+  s.set_socket_options([](socket_t fd) {
+    const int one = 1, send_buffer = 64 * 1024;  // a stream that is not read fills it in seconds
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &send_buffer, sizeof send_buffer);
+  });
   const auto handler = [this](const httplib::Request& q, httplib::Response& res) { serve(q, res); };
   s.Get(".*", handler);
   s.Post(".*", handler);
@@ -417,9 +426,11 @@ void StationNode::serve(const httplib::Request& q, httplib::Response& res) {
   res.set_content(out.body, out.content_type);
 }
 
-// Server-sent events at most 30 a second; at most 8 streams; each ends when its client goes.
+// Server-sent events at most 30 a second; at most kMaxStreams streams; each ends when its client
+// goes, or stops reading (a write that waits 2 s on a full socket buffer ends it: the thread is
+// free).
 void StationNode::stream(const httplib::Request&, httplib::Response& res) {
-  if (streams_.load() >= 8) {
+  if (streams_.load() >= kMaxStreams) {
     res.status = 503;
     res.set_content(R"({"error": "too many streams"})", "application/json");
     return;
@@ -444,10 +455,7 @@ void StationNode::stream(const httplib::Request&, httplib::Response& res) {
 void StationNode::run() {
   std::thread web([this] {
     service::normal_priority();
-    if (!server_->bind_to_port(o_.host.c_str(), o_.port))
-      std::fprintf(stderr, "%s: cannot listen on %s\n", kName, o_.listen.c_str());
-    else
-      server_->listen_after_bind();
+    server_->listen_after_bind();
   });
   std::printf("%s: open %s://%s/?token=%s\n", kName, o_.cert.empty() ? "http" : "https",
               o_.listen.c_str(), o_.token.c_str());

@@ -30,9 +30,11 @@ class SuiteNode {
   explicit SuiteNode(cli::Args& args);
   SuiteNode(const SuiteNode&) = delete;
   SuiteNode& operator=(const SuiteNode&) = delete;
-  void start_chain();  // supervisor, platform, actuators, washout; then the flight once matched
-  void fly();          // until the flight ends, parking before the scenario does
-  void settle();       // the base at rest (or 30 s), then every service stopped
+  void start_chain();
+  void start_station();  // --station: the instructor station in a browser  // supervisor, platform,
+                         // actuators, washout; then the flight once matched
+  void fly();            // until the flight ends, parking before the scenario does
+  void settle();         // the base at rest (or 30 s), then every service stopped
   bool summarize() const;
 
  private:
@@ -99,6 +101,17 @@ service::Child& SuiteNode::start(const std::string& svc, std::vector<std::string
   return c;
 }
 
+// The browser station beside the chain; its URL (with the token) said again here.
+void SuiteNode::start_station() {
+  service::Child& st = start("station", {"--listen", args_.get("--station-listen"), "--geometry",
+                                         args_.get("--geometry")});
+  const std::string log = st.output();
+  const auto at = log.find("motioncue-station: open ");
+  if (at != std::string::npos)
+    std::printf("%s: the station: %s\n", kName,
+                log.substr(at + 24, log.find('\n', at) - at - 24).c_str());
+}
+
 void SuiteNode::start_chain() {
   std::vector<std::string> sup{"--params", args_.get("--params")};
   if (args_.has("--pilot")) sup = {"--pilot", args_.get("--pilot")};
@@ -106,6 +119,7 @@ void SuiteNode::start_chain() {
   start("platform", {"--engage", "--geometry", args_.get("--geometry")});
   start("actuators", {"--geometry", args_.get("--geometry")});
   start("washout", {"--params", args_.get("--params"), "--geometry", args_.get("--geometry")});
+  if (args_.has("--station")) start_station();
   // "Ready" means a service's entities exist, not that discovery has matched them: the
   // recording starts complete once every stage's stream is matched here.
   const std::int64_t match_by = runtime::monotonic_ns() + 20'000'000'000;
@@ -244,6 +258,9 @@ int main(int argc, char** argv) {
                 "--pilot", "NAME",
                 "pilot profile (configs/pilots/NAME.yaml): set and schedule; instead of --params")
             .option("--out", "DIR", "recording and logs", "out/suite")
+            .flag("--station", "start the instructor station in a browser too (its URL is printed)")
+            .option("--station-listen", "ADDR:PORT", "where the station serves its page",
+                    "127.0.0.1:8080")
             .option("--bin-dir", "DIR", "where the services are (default: next to this program)")
             .option("--flight", "SOURCE",
                     "stub (the flight model, --scenario) or flightgear (the bridge: FlightGear "

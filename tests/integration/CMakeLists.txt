@@ -15,7 +15,8 @@ function(integration_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} motioncue_test_support motioncue_warnings)
   add_dependencies(${name} motioncue-console motioncue-flight motioncue-washout motioncue-actuators
                    motioncue-platform motioncue-supervisor motioncue-record motioncue-offline
-                   motioncue-bench motioncue-flightgear motioncue-suite motioncue-base-emulator)
+                   motioncue-bench motioncue-flightgear motioncue-suite motioncue-base-emulator
+                   motioncue-station)
   set(props TIMEOUT ${T_TIMEOUT} LABELS integration)
   if(T_LOCK)
     list(APPEND props RESOURCE_LOCK ${T_LOCK})
@@ -50,3 +51,4 @@ integration_test(test_security LOCK realtime_load)
 integration_test(test_deploy TIMEOUT 120)
 integration_test(test_spoofing)
 integration_test(test_motion_bases)
+integration_test(test_station_web TIMEOUT 150 LIBS motioncue_service PkgConfig::CPP_HTTPLIB)
