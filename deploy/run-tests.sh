@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine (as root) and runs every motioncue test: unit, behaviour and
-# multi-process integration on loopback, a real FlightGear flight among them. Each test runs
-# twice (ctest --repeat until-fail:2), two at a time, as the project requires.
+# multi-process integration on loopback, a real FlightGear flight and a real browser among them.
+# Each test runs twice (ctest --repeat until-fail:2), two at a time, as the project requires.
 # Usage: deploy/run-tests.sh [BUILD_DIR]
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -9,6 +9,8 @@ build=${1:-"$here/build"}
 
 bash "$here/deploy/install-deps.sh"
 bash "$here/deploy/install-flightgear.sh"  # a real fgfs flight is one of the tests (1.8 GB)
+# The browser station's test drives a real browser (about 300 MB installed, 30 s).
+bash "$here/deploy/apt-install.sh" chromium chromium-driver python3-selenium
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIONCUE_WERROR=ON
 cmake --build "$build" -j2
 status=0

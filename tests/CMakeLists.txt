@@ -34,3 +34,16 @@ add_test(NAME qos_xml_well_formed COMMAND ${XMLLINT} --noout "${CMAKE_SOURCE_DIR
 # So must the FlightGear protocol (fgfs refuses a file that is not, and then sends nothing).
 add_test(NAME flightgear_protocol_xml_well_formed
          COMMAND ${XMLLINT} --noout "${CMAKE_SOURCE_DIR}/configs/flightgear/motioncue.xml")
+
+# The browser station in a real browser (headless Chromium, Selenium; deploy/run-tests.sh
+# installs them): its own domain (82) and port (28082); every process stopped at the end.
+find_program(CHROMEDRIVER chromedriver)
+if(CHROMEDRIVER)
+  add_test(NAME StationBrowser.ThePageEngagesPlotsAndStopsTheBase
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/station_browser.py
+                   ${CMAKE_BINARY_DIR} 82 28082)
+  set_tests_properties(StationBrowser.ThePageEngagesPlotsAndStopsTheBase PROPERTIES
+                       TIMEOUT 240 LABELS integration)
+else()
+  message(WARNING "chromedriver not found: the browser test is not run (deploy/run-tests.sh installs it)")
+endif()

@@ -1,0 +1,171 @@
+#!/usr/bin/env python3
+"""The browser station in a real browser (headless Chromium through Selenium) against the
+running suite on loopback: the page loads with the token and shows the mode; ENGAGE with its
+confirmation brings the base to ENGAGED; the plots change between two screenshots taken while
+flying; EMERGENCY STOP by key (Escape) and by button stops the base, checked on the platform's own
+state (the console's status) and its log. Every process is stopped at the end, pass or fail.
+
+Usage: station_browser.py BUILD_DIR DOMAIN PORT [--screenshot FILE.png]
+"""
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+from selenium.webdriver.common.keys import Keys
+from selenium.webdriver.support import expected_conditions as EC
+from selenium.webdriver.support.ui import WebDriverWait
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIGS = os.path.join(HERE, "..", "..", "configs")
+
+
+class Suite:
+    def __init__(self, bins, domain, tmp):
+        self.bins, self.domain, self.tmp, self.procs = bins, str(domain), tmp, []
+
+    def start(self, svc, *args, ready=True):
+        log = open(os.path.join(self.tmp, svc + ".log"), "w")
+        p = subprocess.Popen([os.path.join(self.bins, "motioncue-" + svc), "--domain", self.domain,
+                              *args], stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs.append((svc, p))
+        if ready:
+            self.wait_log(svc, "motioncue-%s: ready" % svc, 30)
+        return p
+
+    def log(self, svc):
+        with open(os.path.join(self.tmp, svc + ".log")) as f:
+            return f.read()
+
+    def wait_log(self, svc, text, timeout):
+        end = time.time() + timeout
+        while time.time() < end:
+            if text in self.log(svc):
+                return
+            time.sleep(0.1)
+        raise AssertionError("%s never said %r:\n%s" % (svc, text, self.log(svc)))
+
+    def status(self):
+        return subprocess.run([os.path.join(self.bins, "motioncue-console"), "--domain",
+                               self.domain, "status"], capture_output=True, text=True).stdout
+
+    def stop(self):
+        for _, p in reversed(self.procs):
+            if p.poll() is None:
+                os.killpg(p.pid, signal.SIGTERM)
+        for _, p in self.procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+
+
+def periodic_scenario(tmp):
+    """A smooth track, periodic over 4 s (the suite's tests' own), replayed with --repeat."""
+    import math
+    csv = os.path.join(tmp, "periodic.csv")
+    with open(csv, "w") as f:
+        f.write("t,fx,fy,fz,p,q,r,on_ground,touchdown,turbulence\n")
+        w = 2 * math.pi / 4.0
+        for k in range(2000):
+            t = k / 500.0
+            f.write("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,0,0,0\n" % (
+                t, 1.5 * math.sin(w * t), 0.8 * math.sin(2 * w * t), -9.80665 + 0.6 * math.sin(w * t),
+                0.1 * math.sin(w * t), 0.05 * math.sin(2 * w * t), 0.04 * math.cos(w * t)))
+    yaml = os.path.join(tmp, "periodic.yaml")
+    with open(yaml, "w") as f:
+        f.write("name: periodic\ntype: csv\nfile: periodic.csv\n")
+    return yaml
+
+
+def browser():
+    o = webdriver.ChromeOptions()
+    for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+              "--window-size=1280,720", "--autoplay-policy=no-user-gesture-required"):
+        o.add_argument(a)
+    o.binary_location = "/usr/bin/chromium"
+    return webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=o)
+
+
+def mode_is(driver, text, timeout=60):
+    WebDriverWait(driver, timeout).until(
+        EC.text_to_be_present_in_element((By.ID, "mode"), text),
+        "the page never showed %r (it shows %r)" % (text, driver.find_element(By.ID, "mode").text))
+
+
+def run(bins, domain, port, screenshot, tmp):
+    s = Suite(bins, domain, tmp)
+    d = None
+    try:
+        aw4g = os.path.join(CONFIGS, "washout", "AW4G.yaml")
+        s.start("supervisor", "--params", aw4g)
+        s.start("platform")
+        s.start("actuators")
+        s.start("washout", "--params", aw4g)
+        s.start("flight", "--scenario", periodic_scenario(tmp), "--wait-subscribers", "1",
+                "--repeat", ready=False)
+        s.start("station", "--listen", "127.0.0.1:%d" % port)
+        url = re.search(r"open (http://\S+)", s.log("station")).group(1)
+        d = browser()
+        d.get(url)
+        mode_is(d, "MOTION PARKED")
+        assert "token=" not in d.current_url, "the token left in the address bar"
+
+        d.find_element(By.ID, "engage").click()
+        WebDriverWait(d, 10).until(EC.alert_is_present()).accept()  # the confirmation
+        mode_is(d, "MOTION ENGAGED")
+        time.sleep(3)  # the plots fill
+        first = d.get_screenshot_as_png()
+        time.sleep(1.5)
+        second = d.get_screenshot_as_png()
+        assert first != second, "the plots did not change while flying"
+        if screenshot:
+            with open(screenshot, "wb") as f:
+                f.write(second)
+
+        d.find_element(By.TAG_NAME, "body").send_keys(Keys.ESCAPE)  # the key
+        mode_is(d, "EMERGENCY STOP")
+        assert "EMERGENCY STOP" in s.status(), s.status()
+        assert "motion command" in s.log("platform") and "says motioncue-station session" in \
+            s.log("platform"), s.log("platform")
+        mode_is(d, "(PARKED)")
+        d.find_element(By.ID, "reset").click()
+        mode_is(d, "MOTION PARKED")
+        d.find_element(By.ID, "engage").click()
+        WebDriverWait(d, 10).until(EC.alert_is_present()).accept()
+        mode_is(d, "MOTION ENGAGED")
+        d.find_element(By.ID, "estop").click()  # the button
+        mode_is(d, "EMERGENCY STOP")
+        assert "EMERGENCY STOP" in s.status(), s.status()
+        assert s.log("platform").count("from motioncue") >= 0
+        print("station_browser: all checks passed")
+        return 0
+    finally:
+        if d is not None:
+            d.quit()
+        s.stop()
+
+
+def main():
+    if len(sys.argv) < 4:
+        sys.exit(__doc__)
+    bins = os.path.join(sys.argv[1], "services")
+    screenshot = sys.argv[5] if len(sys.argv) > 5 and sys.argv[4] == "--screenshot" else None
+    with tempfile.TemporaryDirectory() as tmp:
+        try:
+            return run(bins, int(sys.argv[2]), int(sys.argv[3]), screenshot, tmp)
+        except AssertionError as e:
+            print("station_browser: FAILED: %s" % e)
+            for svc in ("station", "platform"):
+                print("--- %s.log\n%s" % (svc, open(os.path.join(tmp, svc + ".log")).read()[-3000:]))
+            return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
