@@ -79,8 +79,8 @@ void TemplateDriver::send(const std::vector<std::uint8_t>& bytes) {
   ++counts_.failed_writes;
   if (++fails_in_row_ >= kFailLimit && fb_.healthy) {
     fb_.healthy = false;
-    fb_.fault = "the controller's output refuses the frames (" + std::to_string(kFailLimit) +
-                " writes in a row)";
+    fb_.fault =
+        "controller output refuses its frames (" + std::to_string(kFailLimit) + " writes in a row)";
   }
 }
 

@@ -122,8 +122,7 @@ TEST(TemplateDriver, ASinkThatRefusesTheFramesFaultsTheBaseWhichStillEndsStopped
   r.sink.refuse = true;
   r.run(0.2);
   EXPECT_EQ(r.base.status().mode, Mode::kFault);
-  EXPECT_EQ(r.base.status().fault,
-            "the controller's output refuses the frames (10 writes in a row)");
+  EXPECT_EQ(r.base.status().fault, "controller output refuses its frames (10 writes in a row)");
   r.sink.refuse = false;  // it comes back while the base settles
   r.run(15);
   EXPECT_EQ(text(r.sink.writes.back()), "S0!") << "stopped once the settle ended";
