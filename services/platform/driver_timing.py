@@ -57,11 +57,11 @@ def measure(bins, args, tmp):
     emu = os.path.join(bins, "motioncue-base-emulator")
 
     rec = os.path.join(tmp, "moog.csv")
-    base = subprocess.Popen([emu, "--listen", "127.0.0.1:21995", "--engage-s", "3", "--park-s",
+    base = subprocess.Popen([emu, "--listen", "127.0.0.1:6995", "--engage-s", "3", "--park-s",
                              "1", "--record", rec], stdout=subprocess.DEVNULL)
     time.sleep(0.3)
     ticks, overruns, _ = run_platform(bins, args, args.seconds, [
-        "--geometry", os.path.join(CONFIGS, "moog-6dof2000e.yaml"), "--base", "127.0.0.1:21995"])
+        "--geometry", os.path.join(CONFIGS, "moog-6dof2000e.yaml"), "--base", "127.0.0.1:6995"])
     base.send_signal(signal.SIGINT)
     base.wait(timeout=30)
     with open(rec) as f:
@@ -71,11 +71,11 @@ def measure(bins, args, tmp):
 
     rec = os.path.join(tmp, "controller.csv")
     geometry = os.path.join(CONFIGS, "template-arduino-binary.yaml")
-    ctl = subprocess.Popen([emu, "--template", geometry, "--listen", "127.0.0.1:21996",
+    ctl = subprocess.Popen([emu, "--template", geometry, "--listen", "127.0.0.1:6996",
                             "--record", rec], stdout=subprocess.DEVNULL)
     time.sleep(0.3)
     ticks, overruns, _ = run_platform(bins, args, args.seconds, [
-        "--geometry", geometry, "--output", "udp:127.0.0.1:21996"])
+        "--geometry", geometry, "--output", "udp:127.0.0.1:6996"])
     ctl.send_signal(signal.SIGINT)
     ctl.wait(timeout=30)
     with open(rec) as f:
@@ -85,10 +85,10 @@ def measure(bins, args, tmp):
     # The same drivers sending to a port nobody reads: the servo loop without the receiving
     # emulator beside it on this computer (the base silent, the MOOG driver still sends).
     ticks, overruns, _ = run_platform(bins, args, args.seconds, [
-        "--geometry", os.path.join(CONFIGS, "moog-6dof2000e.yaml"), "--base", "127.0.0.1:21997"])
+        "--geometry", os.path.join(CONFIGS, "moog-6dof2000e.yaml"), "--base", "127.0.0.1:6997"])
     rows.append(("moog6dof2000e, no receiver", ticks, overruns, None))
     ticks, overruns, _ = run_platform(bins, args, args.seconds, [
-        "--geometry", geometry, "--output", "udp:127.0.0.1:21997"])
+        "--geometry", geometry, "--output", "udp:127.0.0.1:6997"])
     rows.append(("template, no receiver", ticks, overruns, None))
     return rows
 

@@ -365,7 +365,6 @@ class StationNode {
   Options o_;
   service::InstructorLink link_;
   LinkBus bus_;
-  std::mutex api_m_;  // the API's rate bucket: one request at a time through it
   station::Api api_;
   CueTap tap_;
   json limits_;
@@ -411,11 +410,7 @@ void StationNode::configure() {
 void StationNode::serve(const httplib::Request& q, httplib::Response& res) {
   const station::Request r = request_of(q);
   if (r.path == "/api/stream" && r.method == "GET" && api_.authorized(r)) return stream(q, res);
-  station::Response out;
-  {
-    std::lock_guard<std::mutex> lk(api_m_);
-    out = api_.handle(r, now_s());
-  }
+  station::Response out = api_.handle(r, now_s());    // thread-safe: no request waits on another
   if (r.path == "/api/state" && out.status == 200) {  // the limits for the page's plots
     json s = json::parse(out.body);
     s["limits"] = limits_;

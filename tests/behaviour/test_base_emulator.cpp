@@ -78,9 +78,9 @@ TEST(BaseEmulator, EngagesFollowsAndItsWatchdogFaultsASilentHost) {
   const std::string dir = temp_path("base_emulator");
   run_command("mkdir -p " + dir);
   // A watchdog of 0.5 s: a loaded test machine may hold this thread up past the base's 0.1 s.
-  service::Child e = emulator(21750, dir, {"--watchdog-s", "0.5"});
+  service::Child e = emulator(6100, dir, {"--watchdog-s", "0.5"});
   ASSERT_TRUE(e.wait_for("listening", std::chrono::seconds(10))) << e.output();
-  Host h(21750);
+  Host h(6100);
   ASSERT_TRUE(h.until(moog::Command::kDofMode, moog::State::kIdle, 2)) << "no comms";
   ASSERT_TRUE(h.until(moog::Command::kStart, moog::State::kEngaged, 3)) << "did not engage";
   std::optional<moog::Response> r;
@@ -109,9 +109,9 @@ TEST(BaseEmulator, EngagesFollowsAndItsWatchdogFaultsASilentHost) {
 TEST(BaseEmulator, AnInjectedFaultLatchesAndAnUnknownOneIsRefused) {
   const std::string dir = temp_path("base_emulator_fault");
   run_command("mkdir -p " + dir);
-  service::Child e = emulator(21760, dir, {"--fault", "ESTOP@1.5", "--watchdog-s", "0.5"});
+  service::Child e = emulator(6110, dir, {"--fault", "ESTOP@1.5", "--watchdog-s", "0.5"});
   ASSERT_TRUE(e.wait_for("listening", std::chrono::seconds(10))) << e.output();
-  Host h(21760);
+  Host h(6110);
   ASSERT_TRUE(h.until(moog::Command::kStart, moog::State::kEngaged, 3));
   ASSERT_TRUE(h.until(moog::Command::kNewPosition, moog::State::kFault2, 3));
   auto r = h.send(moog::Command::kNewPosition);

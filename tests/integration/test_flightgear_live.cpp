@@ -159,7 +159,7 @@ TEST(FlightGearLive, ARealFlightMatchesFlightGearsOwnLogAndTheInstructorPausesIt
             0)
       << "fgfs has another protocol file: run deploy/install-flightgear.sh";
   constexpr int kDomain = 78;
-  const int port = 20000 + 10 * kDomain, props = port + 1;
+  const int port = 6000 + 10 * kDomain, props = port + 1;
   Suite s(kDomain, "fg_live");
   Watch w(kDomain);
   s.start_ready("supervisor", {"--params", washout_config("AW4G")});

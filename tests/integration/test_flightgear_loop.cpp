@@ -103,7 +103,7 @@ struct Watch {
 
 TEST(FlightGear, ARecordedFlightDrivesTheChainAndAStallSettlesTheBase) {
   constexpr int kDomain = 76;
-  const std::string port = std::to_string(20000 + 10 * kDomain);
+  const std::string port = std::to_string(6000 + 10 * kDomain);
   Suite s(kDomain, "fg_replay");
   Watch w(kDomain);
   s.start_ready("supervisor", {"--params", washout_config("AW4G")});
@@ -144,7 +144,7 @@ TEST(FlightGear, ARecordedFlightDrivesTheChainAndAStallSettlesTheBase) {
 // counted, one line a kind (the 1st, 2nd, 4th, ...), and the stream it publishes stays finite.
 TEST(FlightGear, AFloodOfBadDatagramsIsRefusedAndCounted) {
   constexpr int kDomain = 77;
-  const std::string port = std::to_string(20000 + 10 * kDomain);
+  const std::string port = std::to_string(6000 + 10 * kDomain);
   Suite s(kDomain, "fg_flood");
   Watch w(kDomain);
   Child& bridge = s.start_ready("flightgear", {"--listen", "127.0.0.1:" + port});

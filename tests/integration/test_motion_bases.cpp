@@ -117,8 +117,8 @@ class StateWatch {
 
 TEST(MoogBase, EngagesFliesAndParksWithEveryFrameInsideTheEnvelopeAtItsRate) {
   Suite s(74, "moog_fly");
-  Child& base = start_base(s, 21770);
-  start_suite(s, 21770);
+  Child& base = start_base(s, 6740);
+  start_suite(s, 6740);
   ASSERT_EQ(run_command(console(74, "engage")).exit_code, 0);
   ASSERT_TRUE(status_shows(74, "MOTION ENGAGED")) << s.child("platform").output();
   std::this_thread::sleep_for(std::chrono::seconds(6));  // flying the track
@@ -153,8 +153,8 @@ TEST(MoogBase, EngagesFliesAndParksWithEveryFrameInsideTheEnvelopeAtItsRate) {
 
 TEST(MoogBase, AFaultTheBaseFindsSettlesItTheConsoleNamesItAndTheEmergencyStopParks) {
   Suite s(75, "moog_fault");
-  start_base(s, 21780, {"--fault", "ESTOP@engaged+2"});  // 2 s after it is engaged
-  start_suite(s, 21780);
+  start_base(s, 6750, {"--fault", "ESTOP@engaged+2"});  // 2 s after it is engaged
+  start_suite(s, 6750);
   ASSERT_EQ(run_command(console(75, "engage")).exit_code, 0);
   ASSERT_TRUE(status_shows(75, "MOTION ENGAGED")) << s.child("platform").output();
   ASSERT_TRUE(status_shows(75, "base fault: ESTOP")) << s.child("platform").output();
@@ -199,8 +199,8 @@ TEST(MoogBase, AFaultTheBaseFindsSettlesItTheConsoleNamesItAndTheEmergencyStopPa
 TEST(MoogBase, AKilledBaseFaultsThePlatformWithinTheSilenceBound) {
   Suite s(79, "moog_killed");
   StateWatch states(79);
-  Child& base = start_base(s, 21790);
-  start_suite(s, 21790);
+  Child& base = start_base(s, 6790);
+  start_suite(s, 6790);
   ASSERT_EQ(run_command(console(79, "engage")).exit_code, 0);
   ASSERT_TRUE(status_shows(79, "MOTION ENGAGED")) << s.child("platform").output();
   const std::int64_t killed = runtime::monotonic_ns();

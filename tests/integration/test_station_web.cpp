@@ -7,7 +7,6 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -147,36 +146,34 @@ TEST(Station, TheTokenGuardsEveryRequestAndACommandEngagesTheBaseNamingItsSender
             std::string::npos)
       << sources.front();
 
-  // The stream, once the unread ones were dropped: at most 30 events a second.
-  const auto drop_by = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  int status = 503;
-  while (status == 503 && std::chrono::steady_clock::now() < drop_by) {
-    httplib::Client probe("127.0.0.1", 28081);
-    probe.Get(
+  // The stream, once the unread ones were dropped (a stream is refused with 503 until then; the
+  // station notices a dropped client at its next write): at most 30 events a second.
+  const auto start = std::chrono::steady_clock::now();
+  int status = 503, events = 0;
+  double took = 0, dropped_after = 0;
+  while (status == 503 && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+    events = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    dropped_after = std::chrono::duration<double>(t0 - start).count();
+    httplib::Client sc("127.0.0.1", 28081);
+    sc.set_read_timeout(3, 0);
+    sc.Get(
         "/api/stream", bearer,
         [&](const httplib::Response& head) {
           status = head.status;
-          return false;  // the status is all this asks
+          return status != 503;
         },
-        [](const char*, std::size_t) { return false; });
-    if (status == 503) std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        [&](const char* data, std::size_t n) {
+          for (std::size_t i = 0; i + 5 < n; ++i) events += std::string(data + i, 6) == "data: ";
+          return std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2);
+        });
+    took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (status == 503) std::this_thread::sleep_for(std::chrono::milliseconds(300));
   }
-  EXPECT_NE(status, 503) << "the streams nobody read were never dropped";
-  const auto dropped_after = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                           (drop_by - std::chrono::seconds(60)))
-                                 .count();
+  ASSERT_EQ(status, 200) << "the streams nobody read were never dropped";
   RecordProperty("unread_streams_dropped_after_s", std::to_string(dropped_after));
-  std::atomic<int> events{0};
-  const auto t0 = std::chrono::steady_clock::now();
-  httplib::Client sc("127.0.0.1", 28081);
-  sc.set_read_timeout(3, 0);
-  sc.Get("/api/stream", bearer, [&](const char* data, std::size_t n) {
-    for (std::size_t i = 0; i + 5 < n; ++i) events += std::string(data + i, 6) == "data: ";
-    return std::chrono::steady_clock::now() - t0 < std::chrono::seconds(2);
-  });
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GT(events.load(), 10) << "events in " << took << " s";
-  EXPECT_LE(events.load(), 30 * took + 2) << "decimated to at most 30 a second";
+  EXPECT_GT(events, 10) << "events in " << took << " s";
+  EXPECT_LE(events, 30 * took + 2) << "decimated to at most 30 a second";
 
   // The unread clients cost nothing: the station answers, its memory stays put, the base flies.
   const auto still = c.Get("/api/state", bearer);

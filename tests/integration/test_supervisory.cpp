@@ -535,7 +535,19 @@ class CueWatch {
         state_(part_, bus::topic::kPlatformState, part_.stream_profile(),
                [this](const msg::PlatformState& ps) {
                  std::lock_guard<std::mutex> lk(m_);
-                 (ps.mode() == msg::PlatformMode::ENGAGED ? engaged_states_ : other_states_)++;
+                 const bool engaged = ps.mode() == msg::PlatformMode::ENGAGED;
+                 (engaged ? engaged_states_ : other_states_)++;
+                 if (engaged) {
+                   last_engaged_ = {ps.tick(), ps.header().seq()};
+                 } else if (other_states_ == 1) {  // the first, described for the failure
+                   first_other_ = "mode " + std::to_string(static_cast<int>(ps.mode())) +
+                                  " at tick " + std::to_string(ps.tick()) + " (seq " +
+                                  std::to_string(ps.header().seq()) + "), fault '" +
+                                  service::text_of(ps.fault()) +
+                                  "'; the last ENGAGED before it: " + "tick " +
+                                  std::to_string(last_engaged_.first) + " (seq " +
+                                  std::to_string(last_engaged_.second) + ")";
+                 }
                }) {}
 
   static bool at_rest(const msg::AircraftMotion& m) {  // level, unaccelerated, not rotating
@@ -583,6 +595,7 @@ class CueWatch {
     samples_.clear();
     cursor_ = 0;
     engaged_states_ = other_states_ = 0;
+    first_other_.clear();
   }
 
   struct Summary {
@@ -591,12 +604,14 @@ class CueWatch {
     // and of the body rates (rad/s): the periodic track's own are under 0.0051 and 0.0004.
     double max_step_fy = 0, max_step_rate = 0;
     int engaged_states = 0, other_states = 0;
+    std::string first_other;  // the first state not ENGAGED, described
   };
   Summary summary() {
     std::lock_guard<std::mutex> lk(m_);
     Summary r;
     r.engaged_states = engaged_states_;
     r.other_states = other_states_;
+    r.first_other = first_other_;
     for (std::size_t i = 0; i < samples_.size(); ++i) {
       const msg::AircraftMotion& m = samples_[i];
       r.rest_seen = r.rest_seen || at_rest(m);
@@ -618,6 +633,8 @@ class CueWatch {
   std::vector<msg::AircraftMotion> samples_;
   std::size_t cursor_ = 0;
   int engaged_states_ = 0, other_states_ = 0;
+  std::pair<std::uint64_t, std::uint64_t> last_engaged_{0, 0};  // tick, seq
+  std::string first_other_;
   bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> motion_;
   bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
 };
@@ -658,7 +675,7 @@ TEST(Console, FreezeFadesTheCuesToRestAndResumeBringsThemBack) {
   EXPECT_LT(sum.max_step_fy, 0.02) << "a step on freezing or resuming";
   EXPECT_LT(sum.max_step_rate, 0.003) << "a step on freezing or resuming";
   EXPECT_GT(sum.engaged_states, 100);
-  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED";
+  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED: " << sum.first_other;
 }
 
 // Another scenario from the console: a bad file is refused with its reason and changes nothing;
@@ -695,7 +712,7 @@ TEST(Console, AnotherScenarioIsFlownAfterAFadeToRest) {
   EXPECT_LT(sum.max_step_fy, 0.02);
   EXPECT_LT(sum.max_step_rate, 0.003);
   EXPECT_TRUE(sum.time_ran_on) << "sample time must run on across the switch";
-  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED";
+  EXPECT_EQ(sum.other_states, 0) << "the platform left ENGAGED: " << sum.first_other;
 }
 
 TEST(Supervisor, APilotProfileChosenAtTheSessionStartIsInEffect) {

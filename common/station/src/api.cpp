@@ -159,6 +159,7 @@ Response Api::first_visit(const Request& r) {
 }
 
 bool Api::take_post(double now_s) {
+  std::lock_guard<std::mutex> lk(bucket_m_);
   if (!bucket_started_) bucket_t_ = now_s, bucket_started_ = true;
   bucket_ = std::min(o_.burst, bucket_ + (now_s - bucket_t_) * o_.posts_per_s);
   bucket_t_ = now_s;

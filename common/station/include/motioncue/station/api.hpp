@@ -17,9 +17,11 @@
 //   answer in time.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -88,6 +90,8 @@ class Api {
   // random source).
   Api(ApiOptions o, Bus& bus, std::function<std::string()> new_session);
 
+  // Thread-safe: the HTTP threads call it at once (a command waiting for its answer holds up
+  // no other request).
   Response handle(const Request& r, double now_s);
   // Whether a request carries the token (the stream's check, made by the node before it
   // streams).
@@ -96,7 +100,7 @@ class Api {
   std::string source_of(const Request& r) const;
 
   static bool valid_token(const std::string& token);
-  unsigned long long refused() const { return refused_; }  // requests answered 4xx
+  unsigned long long refused() const { return refused_.load(); }  // requests answered 4xx
 
  private:
   Response route(const Request& r, double now_s);
@@ -107,9 +111,10 @@ class Api {
   ApiOptions o_;
   Bus& bus_;
   std::function<std::string()> new_session_;
+  std::mutex bucket_m_;  // the rate bound's state
   double bucket_, bucket_t_ = 0;
   bool bucket_started_ = false;
-  unsigned long long refused_ = 0;
+  std::atomic<unsigned long long> refused_{0};
 };
 
 // At most `max_hz` samples a second from a faster stream: due() says whether this one goes.

@@ -6,6 +6,7 @@
 // its state showing it carried out).
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <mutex>
@@ -200,6 +201,8 @@ class InstructorLink {
   }
   // A motion command to the platform directly: done only when the platform's own state shows
   // it carried it out.
+  // An emergency stop does not wait its turn behind another command's confirmation (a station
+  // serves several browsers): it goes out in a lane of its own, at once.
   int motion(msg::MotionCommandKind kind, std::string* reason, const std::string& from = "") {
     msg::MotionCommand c;
     c.kind(kind);
@@ -209,7 +212,7 @@ class InstructorLink {
           if (!v.have_platform || v.platform_writer != to) return std::optional<Answer>();
           return answered(service::answer_of(v.platform.ack(), id), carried_out(kind, v.platform));
         },
-        /*resend=*/true);
+        /*resend=*/true, /*urgent=*/kind == msg::MotionCommandKind::EMERGENCY_STOP);
   }
   const std::string& source() const { return source_; }
   // Its participant, for a station's own readers beside the link's.
@@ -310,8 +313,8 @@ class InstructorLink {
   template <class W, class M, class T, class PST, class Ack>
   int send_confirmed(W& w, M& m, Followed<T, PST>& state, const std::string& who,
                      std::string* reason, const std::string& from, const Ack& ack,
-                     bool resend = false) {
-    std::lock_guard<std::mutex> one_at_a_time(send_m_);
+                     bool resend = false, bool urgent = false) {
+    std::lock_guard<std::mutex> one_at_a_time(urgent ? urgent_m_ : send_m_);
     const follow::SingleWriter& f = state.follower;
     m.id(++next_id_);
     m.source(from.empty() ? source_ : (source_ + " " + from).substr(0, 200));
@@ -325,7 +328,7 @@ class InstructorLink {
     const unsigned long long id = m.id();
     std::optional<Answer> answer;
     bool told = false;
-    last_writes_ = 0;
+    int writes = 0;
     // Done: the answer, and the state's writers known for kObserveNs with the followed one among
     // them. A second writer that writes beside it meanwhile may be the one followed (a spoofer
     // discovered before the service): then no answer confirms anything.
@@ -343,7 +346,8 @@ class InstructorLink {
     bool finished = false;
     do {
       // Written again only while its answer is not in (an answer waits out the window alone).
-      if (last_writes_ == 0 || (resend && !settled())) w.write(m), ++last_writes_;
+      if (writes == 0 || (resend && !settled())) w.write(m), ++writes;
+      last_writes_ = writes;
       finished =
           wait(done, resend ? std::chrono::milliseconds(200) : std::chrono::milliseconds(500),
                std::chrono::milliseconds(1));
@@ -419,10 +423,11 @@ class InstructorLink {
   bus::Writer<msg::FlightCommand, msg::FlightCommandPubSubType> flight_;
   std::string source_;
   std::function<bool()> cancelled_;
-  std::mutex send_m_;  // one command at a time
-  unsigned long long next_id_ = 0;
-  double last_ack_ms_ = 0;
-  int last_writes_ = 0;
+  std::mutex send_m_;                           // one command at a time,
+  std::mutex urgent_m_;                         // beside an emergency stop's lane
+  std::atomic<unsigned long long> next_id_{0};  // commands' ids (an emergency stop's too)
+  std::atomic<double> last_ack_ms_{0};
+  std::atomic<int> last_writes_{0};
   std::function<void(const std::string&)> waiting_;
 };
 
