@@ -67,8 +67,8 @@ json array_of(const double* v, std::size_t n) {
   return a;
 }
 
-double age_s(service::Clock::time_point at, bool have) {
-  return have ? std::chrono::duration<double>(service::Clock::now() - at).count() : -1.0;
+double age_s(service::Clock::time_point at) {  // s since the source last spoke
+  return std::chrono::duration<double>(service::Clock::now() - at).count();
 }
 
 station::Answer answer_of(int rc, const std::string& reason) {
@@ -92,25 +92,25 @@ class LinkBus final : public station::Bus {
                                {"fault", service::text_of(p.fault())},
                                {"emergency_stop", p.emergency_stop()},
                                {"local_stop", p.local_stop()},
-                               {"age_s", age_s(v.platform_at, true)}}
+                               {"age_s", age_s(v.platform_at)}}
                         : json();
     s["washout"] = v.have_status ? json{{"set", v.status.set_name()},
                                         {"rate_limiting", v.status.rate_limiting()},
                                         {"limited", v.status.limited()},
                                         {"rejected", v.status.rejected_reason()},
-                                        {"age_s", age_s(v.status_at, true)}}
+                                        {"age_s", age_s(v.status_at)}}
                                  : json();
     s["supervisor"] = v.have_supervisor ? json{{"set", v.supervisor.active_set()},
                                                {"pilot", v.supervisor.pilot()},
                                                {"phase", v.supervisor.schedule_phase()},
                                                {"modified", v.supervisor.modified()},
-                                               {"age_s", age_s(v.supervisor_at, true)}}
+                                               {"age_s", age_s(v.supervisor_at)}}
                                         : json();
     s["flight"] =
         v.have_phase
             ? json{{"scenario", v.phase.scenario()},           {"frozen", v.phase.frozen()},
                    {"on_ground", v.phase.on_ground()},         {"touchdown", v.phase.touchdown()},
-                   {"turbulence", v.phase.turbulence_level()}, {"age_s", age_s(v.phase_at, true)}}
+                   {"turbulence", v.phase.turbulence_level()}, {"age_s", age_s(v.phase_at)}}
             : json();
     s["unseen"] = v.unseen;
     s["writer_alarm"] = v.writer_alarm;

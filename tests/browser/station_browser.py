@@ -143,7 +143,12 @@ def run(bins, domain, port, screenshot, tmp):
         d.find_element(By.ID, "estop").click()  # the button
         mode_is(d, "EMERGENCY STOP")
         assert "EMERGENCY STOP" in s.status(), s.status()
-        assert s.log("platform").count("from motioncue") >= 0
+        # Each of the five commands the page sent has its line in the platform's own log, naming
+        # the browser session (the logger thread writes within 50 ms).
+        end = time.time() + 5
+        while s.log("platform").count("(says motioncue-station session") < 5 and time.time() < end:
+            time.sleep(0.1)
+        assert s.log("platform").count("(says motioncue-station session") >= 5, s.log("platform")
         print("station_browser: all checks passed")
         return 0
     finally:

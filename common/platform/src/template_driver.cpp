@@ -47,7 +47,6 @@ std::array<double, 6> TemplateDriver::values_of(const Lengths& mean) {
 void TemplateDriver::write(const Lengths& setpoint, double dt) {
   if (!(dt > 0 && dt < 1)) return;
   now_ += dt;
-  fb_.velocity = {};
   for (std::size_t i = 0; i < kNumActuators; ++i) {
     fb_.velocity[i] = (setpoint[i] - fb_.length[i]) / dt;  // commanded, not measured
     fb_.length[i] = setpoint[i];

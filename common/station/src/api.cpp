@@ -1,6 +1,7 @@
 #include "motioncue/station/api.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 
 #include "motioncue/washout/param_schema.hpp"

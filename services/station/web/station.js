@@ -110,8 +110,7 @@ function redraw() {
   const t0 = samples[samples.length - 1].wall;
   const rows = samples.filter((s) => t0 - s.wall <= SPAN_S);
   for (const [g, key, i] of cueGraphs)
-    g.updateOptions({file: rows.map((s) => [(s.wall - t0) / 1000 * 1000,
-                                            s.aircraft[key][i], s.simulator[key][i]])});
+    g.updateOptions({file: rows.map((s) => [s.wall - t0, s.aircraft[key][i], s.simulator[key][i]])});
   if (!limits) return;
   if (!lenGraph) makeLimitGraphs();
   lenGraph.updateOptions({file: rows.map((s) => [(s.wall - t0)].concat(s.platform.measured))});
