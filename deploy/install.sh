@@ -26,7 +26,7 @@ done
 # One system user per service (its DDS Security key is its own alone: install-security.sh), all
 # in the group motioncue.
 getent group motioncue >/dev/null || groupadd --system motioncue
-for svc in flight flightgear washout actuators platform supervisor record; do
+for svc in flight flightgear washout actuators platform supervisor record station; do
   getent passwd "motioncue-$svc" >/dev/null ||
     useradd --system --gid motioncue --home-dir "/var/lib/motioncue/$svc" --no-create-home \
       --shell /usr/sbin/nologin "motioncue-$svc"

@@ -3,7 +3,7 @@
 # member named `header` of type `Header` does not clash.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(MOTIONCUE_IDL_FILES Header.idl AircraftMotion.idl Platform.idl Control.idl)
+set(MOTIONCUE_IDL_FILES Header.idl AircraftMotion.idl Platform.idl Control.idl Monitor.idl)
 
 set(gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/motioncue/msg")
 set(gen_sources "")

@@ -22,7 +22,7 @@ motioncue_service(motioncue-console console motioncue_console_text motioncue_fil
 # The instructor station in a browser: cpp-httplib (Debian's, with OpenSSL) over station::Api.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
-motioncue_service(motioncue-station station motioncue_station PkgConfig::CPP_HTTPLIB)
+motioncue_service(motioncue-station station motioncue_station motioncue_console_text PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(motioncue-station PRIVATE
   MOTIONCUE_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/station/web")
 install(DIRECTORY station/web/ DESTINATION share/motioncue/web)

@@ -39,9 +39,11 @@ add_test(NAME flightgear_protocol_xml_well_formed
 # installs them): its own domain (82) and port (28082); every process stopped at the end.
 find_program(CHROMEDRIVER chromedriver)
 if(CHROMEDRIVER)
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/artefacts)  # its screenshots are kept there
   add_test(NAME StationBrowser.ThePageEngagesPlotsAndStopsTheBase
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/station_browser.py
-                   ${CMAKE_BINARY_DIR} 82 28082)
+                   ${CMAKE_BINARY_DIR} 82 28082
+                   --screenshot ${CMAKE_BINARY_DIR}/artefacts/station-browser.png)
   set_tests_properties(StationBrowser.ThePageEngagesPlotsAndStopsTheBase PROPERTIES
                        TIMEOUT 240 LABELS integration)
 else()

@@ -53,6 +53,7 @@ aircraft=$t/aircraft_motion phase=$t/flight_phase flightcmd=$t/flight_command
 pose=$t/platform_pose actuator=$t/actuator_command state=$t/platform_state
 targets=$t/param_targets pstatus=$t/param_status motion=$t/motion_command
 request=$t/param_request supstatus=$t/supervisor_status
+cuemon=$t/cue_monitor basemon=$t/base_monitor  # the display streams (idl/Monitor.idl)
 
 # What each role publishes and subscribes (space-separated topics; "$t/*" is every topic).
 declare -A pub sub
@@ -60,21 +61,25 @@ pub[flight]="$aircraft $phase"
 sub[flight]="$flightcmd"
 pub[flightgear]="$aircraft $phase"
 sub[flightgear]="$flightcmd"
-pub[washout]="$pose $pstatus"
+pub[washout]="$pose $pstatus $cuemon"
 sub[washout]="$aircraft $targets"
 pub[actuators]="$actuator"
 sub[actuators]="$pose"
-pub[platform]="$state"
+pub[platform]="$state $basemon"
 sub[platform]="$actuator $motion"
 pub[supervisor]="$targets $supstatus"
 sub[supervisor]="$request $phase"
 pub[instructor]="$motion $request $flightcmd"
 sub[instructor]="$t/*"
+# The browser station commands as an instructor does, with an identity of its own (its computer's
+# service user holds its key; it is revoked on its own).
+pub[station]="$motion $request $flightcmd"
+sub[station]="$t/*"
 pub[recorder]=""
 sub[recorder]="$t/*"
 pub[bench]="$aircraft"
 sub[bench]="$state"
-all_roles=(flight flightgear washout actuators platform supervisor instructor recorder bench)
+all_roles=(flight flightgear washout actuators platform supervisor instructor station recorder bench)
 
 known_role() {
   local r

@@ -19,10 +19,10 @@ add_library(motioncue::flight_outputs ALIAS motioncue_flight_outputs)
 target_link_libraries(motioncue_flight_outputs PUBLIC motioncue_service motioncue_offline
                       PRIVATE motioncue_text motioncue_warnings)
 
-add_library(motioncue_console_text STATIC src/console_text.cpp)
+add_library(motioncue_console_text STATIC src/console_text.cpp src/stored_set.cpp)
 add_library(motioncue::console_text ALIAS motioncue_console_text)
 target_link_libraries(motioncue_console_text PUBLIC motioncue_service motioncue_washout
-                      PRIVATE motioncue_files motioncue_warnings fmt::fmt)
+                      PRIVATE motioncue_files motioncue_text motioncue_warnings fmt::fmt)
 
 add_library(motioncue_recorder STATIC src/recorder.cpp)
 add_library(motioncue::recorder ALIAS motioncue_recorder)

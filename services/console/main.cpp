@@ -58,6 +58,7 @@
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/instructor_link.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/service/stored_set.hpp"
 #include "motioncue/text/quote.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
@@ -77,30 +78,9 @@ extern "C" void on_resize(int) {
   g_resized.store(true);
 }
 
-// user@host: who this console is, for the supervisor's history and the platform's log.
-std::string whoami() {
-  char host[256] = "?";
-  ::gethostname(host, sizeof host - 1);
-  const passwd* pw = ::getpwuid(::getuid());
-  std::string user = pw ? pw->pw_name : std::to_string(::getuid());
-  std::string out = user + "@" + host;
-  return out.size() > 40 ? out.substr(0, 40) : out;
-}
-
-std::string clock_text(std::int64_t wall_ns, const char* format = "%H:%M:%S") {
-  const std::time_t t = static_cast<std::time_t>(wall_ns / 1'000'000'000);
-  std::tm tm{};
-  ::localtime_r(&t, &tm);
-  char buf[40];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
-}
-
-std::int64_t wall_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
+using service::clock_text;
+using service::wall_now_ns;
+using service::whoami;
 
 using Clock = std::chrono::steady_clock;
 using eprosima::fastdds::dds::SampleInfo;
@@ -259,13 +239,6 @@ std::vector<service::BarItem> status_items(const View& v, const Alarms& a, Clock
   return items;
 }
 
-washout::WashoutParams params_of(const msg::ParamTargets& t) {
-  washout::WashoutParams p;
-  std::string why;
-  service::params_from(t.params(), t.cost_order(), p, &why);
-  return p;
-}
-
 std::string answer_prefix(int rc) {
   return rc == 1 ? "refused: " : rc == 3 ? "not confirmed: " : "";  // 4: the reason says so
 }
@@ -355,26 +328,7 @@ int do_store(Station& st, const std::string& path, bool force, std::ostream& out
     return 3;
   }
   const View v = st.view();
-  config::ParamSetFile f{v.targets.set_name(), params_of(v.targets), {}};
-  f.notes.push_back("stored by " + whoami() + " at " +
-                    clock_text(wall_now_ns(), "%Y-%m-%d %H:%M:%S %Z") + ", revision " +
-                    std::to_string(v.targets.revision()));
-  f.notes.push_back(
-      "base set " + v.targets.set_name() +
-      (v.supervisor.modified() ? ", modified since (changes below)" : ", unmodified"));
-  if (v.supervisor.modified()) {
-    // The changes since the set was last taken whole, from the supervisor's history.
-    std::vector<std::string> since;
-    for (const auto& c : v.supervisor.history()) {
-      if (c.what().rfind("set ", 0) == 0)
-        since.clear();
-      else
-        since.push_back("  " + text::escaped(c.what(), 200) + " by " + text::escaped(c.who(), 64) +
-                        " (says " + text::escaped(c.source(), 64) + ") at " +
-                        clock_text(c.wall_time_ns()));
-    }
-    f.notes.insert(f.notes.end(), since.begin(), since.end());
-  }
+  const config::ParamSetFile f = service::set_to_store(v, whoami(), wall_now_ns());
   try {
     config::store_param_set(path, f);
   } catch (const config::ConfigError& e) {

@@ -35,9 +35,12 @@
 #include <fmt/format.h>
 
 #include "ControlPubSubTypes.h"
+#include "MonitorPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/driver_yaml.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
+#include "motioncue/math/boxcar.hpp"
+#include "motioncue/platform/head_cues.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
@@ -92,12 +95,18 @@ class StopInput {
 
 // What the platform loads before its participant (and --check validates).
 struct Config {
-  double rate, state_rate;
+  double rate, state_rate, monitor_rate;
   platform::Geometry geometry;
   config::DriverConfig driver;  // the geometry file's section, overridden by the options
 };
 Config load(const cli::Args& args) {
-  Config c{args.get_double("--rate"), args.get_double("--state-rate"), {}, {}};
+  Config c{args.get_double("--rate"),
+           args.get_double("--state-rate"),
+           args.get_double("--monitor-rate"),
+           {},
+           {}};
+  if (c.monitor_rate > c.state_rate)
+    args.fail("--monitor-rate", "must be at most --state-rate (the states are its samples)");
   if (!(c.state_rate >= c.rate / 8 && c.state_rate <= c.rate))  // at most 8 taken per state
     args.fail("--state-rate", "must be in [--rate / 8, --rate] Hz");
   c.geometry = config::load_geometry(args.get("--geometry"));
@@ -204,6 +213,7 @@ class PlatformNode {
   void take_actuator_command();                             // 2
   const platform::BaseStatus& step_base(std::int64_t now);  // 3
   void publish_state(const platform::BaseStatus& bs);       // 4
+  void monitor();                                           // 4b: the display stream
   void say_driver();  // a change of the base's own state (a driver with a sequence)
   // A line for the log thread, formatted into a fixed buffer (no allocation: the servo loop
   // says it). Formats are checked at compile time (FMT_STRING); a longer line is cut.
@@ -235,7 +245,12 @@ class PlatformNode {
   service::RealtimeStart realtime_;
   bus::Participant part_;
   bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out_;
+  bus::Writer<msg::BaseMonitor, msg::BaseMonitorPubSubType> monitor_out_;
   // The loop's own state.
+  platform::HeadCueEstimator head_cues_;
+  math::Decimator monitor_due_;
+  math::Boxcar<12> monitor_mean_;
+  msg::BaseMonitor monitor_;
   Arrived in_;
   std::vector<Motion> mcs_;
   msg::PlatformState st_;
@@ -262,6 +277,9 @@ PlatformNode::PlatformNode(cli::Args& args, const Config& cfg)
       realtime_(args, kName),  // before the participant
       part_(service::participant_options(args, kName)),
       state_out_(part_, bus::topic::kPlatformState, part_.stream_profile()),
+      monitor_out_(part_, bus::topic::kBaseMonitor, "stream_be"),
+      head_cues_(cfg_.geometry.pilot_head),
+      monitor_due_(cfg_.monitor_rate > 0 ? cfg_.monitor_rate : 1),
       cmd_in_(part_, bus::topic::kActuatorCommand, part_.stream_profile(true),
               [this](const msg::ActuatorCommand& c, const eprosima::fastdds::dds::SampleInfo& i) {
                 on_actuator_command(c, i);
@@ -443,9 +461,39 @@ void PlatformNode::publish_state(const platform::BaseStatus& bs) {
   st_.header().origin_stamp_ns(in_.cmd.header().origin_stamp_ns());
   st_.header().stamp_ns(runtime::monotonic_ns());
   state_out_.write(st_);
+  if (cfg_.monitor_rate > 0) monitor();
   st_.taken_count(0);
   servo_.clear_gap();
   st_.command_gap_ticks(0);
+}
+
+// The display stream: the achieved pose and its cues at the pilot's head (the states' poses'
+// differences on the servo's time), the means since the last, at --monitor-rate.
+void PlatformNode::monitor() {
+  const double t = static_cast<double>(servo_.tick()) * dt_;
+  const platform::Pose& p = servo_.base().achieved_pose();  // solved for this state already
+  head_cues_.push(t, p);
+  std::array<double, 12> v{};
+  for (std::size_t i = 0; i < 6; ++i) v[i] = st_.measured()[i];
+  for (std::size_t i = 0; i < 3; ++i) v[6 + i] = p.S[static_cast<Eigen::Index>(i)];
+  for (std::size_t i = 0; i < 3; ++i) v[9 + i] = p.beta[static_cast<Eigen::Index>(i)];
+  monitor_mean_.add(v);
+  if (!monitor_due_.due(t)) return;
+  monitor_.samples(monitor_mean_.count());
+  v = monitor_mean_.take();
+  platform::HeadCues c;
+  head_cues_.take(&c);
+  for (std::size_t i = 0; i < 6; ++i) monitor_.measured()[i] = v[i];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    monitor_.position()[i] = v[6 + i];
+    monitor_.attitude()[i] = v[9 + i];
+    monitor_.pilot_force()[i] = c.f[k];
+    monitor_.body_rate()[i] = c.w[k];
+  }
+  monitor_.mode(st_.mode());
+  monitor_.header() = st_.header();
+  monitor_out_.write(monitor_);
 }
 
 void PlatformNode::park_before_exit() {
@@ -540,6 +588,9 @@ int main(int argc, char** argv) {
             .option("--state-rate", "HZ",
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
+            .option("--monitor-rate", "HZ",
+                    "the display stream's rate (motioncue/base_monitor; 0: none)", "30")
+            .range("--monitor-rate", 0, 100, "Hz")
             .option("--driver", "KIND",
                     "simulated, moog6dof2000e or template (default: the geometry file's driver "
                     "section, else simulated)")

@@ -8,25 +8,34 @@
 // At start it prints `motioncue-station: open http://ADDR:PORT/?token=TOKEN`. Listening on an
 // address other than loopback needs TLS (--tls-cert, --tls-key).
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include "AircraftMotionPubSubTypes.h"
-#include "PlatformPubSubTypes.h"
+#include "MonitorPubSubTypes.h"
 #include "motioncue/config/driver_yaml.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
+#include "motioncue/math/boxcar.hpp"
 #include "motioncue/platform/workspace.hpp"
 #include "motioncue/service/instructor_link.hpp"
 #include "motioncue/service/service.hpp"
+#include "motioncue/service/stored_set.hpp"
 #include "motioncue/station/api.hpp"
 #include "motioncue/washout/param_schema.hpp"
 
@@ -39,7 +48,86 @@ using nlohmann::json;
 namespace {
 
 constexpr const char* kName = "motioncue-station";
-constexpr int kMaxStreams = 4;  // browsers streaming at once
+constexpr int kMaxStreams = 4;                 // browsers streaming at once
+constexpr std::size_t kMaxConnections = 1024;  // connections served at once, a thread each
+
+// The web server's threads: a connection each, up to kMaxConnections at once, so that idle
+// connections (each holds its thread for the keep-alive time, 2 s, then is closed) delay no
+// other client; beyond that they wait their turn. A thread idle for 10 s ends. The threads
+// inherit the web thread's normal priority.
+class ConnectionPool final : public httplib::TaskQueue {
+ public:
+  void enqueue(std::function<void()> fn) override {
+    std::lock_guard<std::mutex> lk(m_);
+    jobs_.push_back(std::move(fn));
+    if (jobs_.size() > idle_ && threads_ < kMaxConnections) {
+      ++threads_;
+      std::thread([this] { work(); }).detach();
+    } else {
+      wake_.notify_one();
+    }
+  }
+  void shutdown() override {
+    std::unique_lock<std::mutex> lk(m_);
+    stop_ = true;
+    wake_.notify_all();
+    gone_.wait(lk, [this] { return threads_ == 0; });
+  }
+  std::size_t threads() {
+    std::lock_guard<std::mutex> lk(m_);
+    return threads_;
+  }
+
+ private:
+  void work() {
+    std::unique_lock<std::mutex> lk(m_);
+    for (;;) {
+      ++idle_;
+      const bool job =
+          wake_.wait_for(lk, std::chrono::seconds(10), [this] { return !jobs_.empty() || stop_; });
+      --idle_;
+      if (!job || jobs_.empty()) break;  // idle too long, or stopping with nothing to do
+      std::function<void()> fn = std::move(jobs_.front());
+      jobs_.pop_front();
+      lk.unlock();
+      fn();
+      lk.lock();
+    }
+    --threads_;
+    gone_.notify_all();  // under the lock: the pool outlives this
+  }
+
+  std::mutex m_;
+  std::condition_variable wake_, gone_;
+  std::deque<std::function<void()>> jobs_;
+  std::size_t threads_ = 0, idle_ = 0;
+  bool stop_ = false;
+};
+
+// cpp-httplib 0.11 listens with a backlog of 5: a burst of connections beyond it is refused
+// before the server accepts any. Listening again on the same socket only sets a longer one
+// (Linux), so the listening socket bound to `port` gets the system's longest (SOMAXCONN).
+void lengthen_backlog(int port) {
+  for (int fd = 0; fd < 1024; ++fd) {
+    int listening = 0;
+    socklen_t n = sizeof listening;
+    sockaddr_in a{};
+    socklen_t an = sizeof a;
+    if (::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &n) == 0 && listening &&
+        ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &an) == 0 && a.sin_family == AF_INET &&
+        ntohs(a.sin_port) == port)
+      ::listen(fd, SOMAXCONN);
+  }
+}
+
+// As many open files as the hard limit allows (a thousand connections need as many).
+void raise_open_files() {
+  rlimit r{};
+  if (::getrlimit(RLIMIT_NOFILE, &r) == 0 && r.rlim_cur < r.rlim_max) {
+    r.rlim_cur = r.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &r);
+  }
+}
 
 std::string random_hex(std::size_t bytes) {
   std::random_device rd;  // the system's random source (getrandom)
@@ -80,7 +168,8 @@ station::Answer answer_of(int rc, const std::string& reason) {
 // The API's bus over the instructor link.
 class LinkBus final : public station::Bus {
  public:
-  explicit LinkBus(service::InstructorLink& link) : link_(link) {}
+  LinkBus(service::InstructorLink& link, std::string store_dir)
+      : link_(link), store_dir_(std::move(store_dir)) {}
 
   json state() override {
     link_.poll();
@@ -146,6 +235,10 @@ class LinkBus final : public station::Bus {
     return out;
   }
 
+  json sets() override {
+    return {{"shipped", names_in(shipped_dir())}, {"stored", names_in(store_dir_)}};
+  }
+
   station::Answer motion(const std::string& command, const std::string& source) override {
     const msg::MotionCommandKind k = command == "engage" ? msg::MotionCommandKind::ENGAGE
                                      : command == "park" ? msg::MotionCommandKind::PARK
@@ -192,15 +285,60 @@ class LinkBus final : public station::Bus {
       case station::ParamChange::Kind::kStore:
         break;
     }
-    return {station::Outcome::kRefused,
-            "storing a set is the console's (motioncue-console store FILE) for now"};
+    return store(c.name, c.replace, source);
   }
 
  private:
-  // A set by name (configs/washout/NAME.yaml on this computer) or by path.
+  static std::string shipped_dir() { return service::config_dir() + "/washout"; }
+
+  // The sets in a directory: its NAME.yaml files whose NAME the station takes, sorted.
+  static json names_in(const std::string& dir) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+      const std::filesystem::path p = e.path();
+      if (p.extension() == ".yaml" && station::set_name(p.stem().string()))
+        names.push_back(p.stem().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  // The supervisor's target set, to STORE_DIR/NAME.yaml: never over a shipped set's name, over a
+  // stored one only with `replace`.
+  station::Answer store(const std::string& name, bool replace, const std::string& source) {
+    if (std::filesystem::exists(shipped_dir() + "/" + name + ".yaml"))
+      return {station::Outcome::kRefused,
+              "'" + name + "' is a shipped set: store under another name"};
+    const std::string path = store_dir_ + "/" + name + ".yaml";
+    if (std::filesystem::exists(path) && !replace)
+      return {station::Outcome::kRefused,
+              "a set named '" + name + "' is stored already: store it with replace to replace it"};
+    if (!link_.wait(
+            [](const service::InstructorView& v) { return v.have_targets && v.have_supervisor; },
+            std::chrono::seconds(5)))
+      return {station::Outcome::kTimeout, "no supervisor: nothing to store"};
+    try {
+      std::filesystem::create_directories(store_dir_);
+      config::store_param_set(
+          path, service::set_to_store(link_.view(), source + " (" + service::whoami() + ")",
+                                      service::wall_now_ns()));
+    } catch (const std::exception& e) {
+      return {station::Outcome::kRefused, e.what()};
+    }
+    std::printf("%s: stored set %s to %s for %s\n", kName, name.c_str(), path.c_str(),
+                source.c_str());
+    std::fflush(stdout);
+    return {station::Outcome::kAccepted, ""};
+  }
+
+  // A set by name: one this station stored, else a shipped one (configs/washout/NAME.yaml).
   station::Answer load(const std::string& name, const std::string& source) {
-    const bool plain = name.find('/') == std::string::npos && name.find('.') == std::string::npos;
-    const std::string path = plain ? service::config_dir() + "/washout/" + name + ".yaml" : name;
+    const std::string stored = store_dir_ + "/" + name + ".yaml";
+    const std::string path =
+        std::filesystem::exists(stored) ? stored : shipped_dir() + "/" + name + ".yaml";
+    if (!std::filesystem::exists(path))
+      return {station::Outcome::kRefused, "no set named '" + name + "'"};
     config::ParamSetFile f;
     try {
       f = config::load_param_set(path);
@@ -218,62 +356,77 @@ class LinkBus final : public station::Bus {
   }
 
   service::InstructorLink& link_;
+  std::string store_dir_;
 };
 
-// The newest cue samples, for the stream: the readers' callbacks store them, the HTTP threads
-// read them (each under the lock for a copy only).
-class CueTap {
+// The newest display samples (idl/Monitor.idl: 30 Hz, each a mean over its period, from the
+// washout and the platform), for the streams: the readers' callbacks store them, the HTTP
+// threads read them (each under the lock for a copy only). No loop-rate stream is read here.
+class MonitorTap {
  public:
-  explicit CueTap(bus::Participant& part)
-      : aircraft_(part, bus::topic::kAircraftMotion, "stream_latest_be",
-                  [this](const msg::AircraftMotion& m) {
-                    std::lock_guard<std::mutex> lk(m_);
-                    aircraft_s_ = m;
-                    ++seq_;
-                  }),
-        pose_(part, bus::topic::kPlatformPose, "stream_latest_be",
-              [this](const msg::PlatformPose& m) {
+  explicit MonitorTap(bus::Participant& part)
+      : cues_(part, bus::topic::kCueMonitor, "stream_latest_be",
+              [this](const msg::CueMonitor& m) {
                 std::lock_guard<std::mutex> lk(m_);
-                pose_s_ = m;
+                cues_s_ = m;
+                have_cues_ = true;
+                ++seq_;
               }),
-        state_(part, bus::topic::kPlatformState, "stream_latest_be",
-               [this](const msg::PlatformState& m) {
-                 std::lock_guard<std::mutex> lk(m_);
-                 state_s_ = m;
-               }) {}
-  ~CueTap() {
-    aircraft_.stop();
-    pose_.stop();
-    state_.stop();
+        base_(part, bus::topic::kBaseMonitor, "stream_latest_be",
+              [this](const msg::BaseMonitor& m) {
+                std::lock_guard<std::mutex> lk(m_);
+                base_s_ = m;
+                have_base_ = true;
+                ++seq_;
+              }) {}
+  ~MonitorTap() {
+    cues_.stop();
+    base_.stop();
   }
-  // One stream event's data, and its sequence (the aircraft's samples seen).
-  json sample(unsigned long long* seq) {
+  // Samples taken so far (either stream).
+  unsigned long long seq() {
     std::lock_guard<std::mutex> lk(m_);
-    *seq = seq_;
-    return {{"t", aircraft_s_.header().sample_time_s()},
-            {"aircraft",
-             {{"f", array_of(aircraft_s_.specific_force().data(), 3)},
-              {"w", array_of(aircraft_s_.body_rate().data(), 3)}}},
-            {"simulator",
-             {{"f", array_of(pose_s_.pilot_force().data(), 3)},
-              {"w", array_of(pose_s_.body_rate().data(), 3)},
-              {"position", array_of(pose_s_.position().data(), 3)},
-              {"attitude", array_of(pose_s_.attitude().data(), 3)}}},
-            {"platform",
-             {{"measured", array_of(state_s_.measured().data(), 6)},
-              {"position", array_of(state_s_.position().data(), 3)},
-              {"attitude", array_of(state_s_.attitude().data(), 3)}}}};
+    return seq_;
+  }
+  // One stream event's data: the washout's part (aircraft, simulator) and the platform's
+  // (achieved, platform), each null until its first sample.
+  json sample() {
+    std::lock_guard<std::mutex> lk(m_);
+    const msg::CueMonitor& c = cues_s_;
+    const msg::BaseMonitor& b = base_s_;
+    json e{{"t", have_cues_ ? c.header().sample_time_s() : b.header().sample_time_s()},
+           {"aircraft", nullptr},
+           {"simulator", nullptr},
+           {"achieved", nullptr},
+           {"platform", nullptr}};
+    if (have_cues_) {
+      e["aircraft"] = {{"f", array_of(c.aircraft_force().data(), 3)},
+                       {"w", array_of(c.aircraft_rate().data(), 3)}};
+      e["simulator"] = {{"f", array_of(c.pilot_force().data(), 3)},
+                        {"w", array_of(c.body_rate().data(), 3)},
+                        {"position", array_of(c.position().data(), 3)},
+                        {"attitude", array_of(c.attitude().data(), 3)}};
+    }
+    if (have_base_) {
+      e["achieved"] = {{"f", array_of(b.pilot_force().data(), 3)},
+                       {"w", array_of(b.body_rate().data(), 3)}};
+      e["platform"] = {{"t", b.header().sample_time_s()},  // of the command it followed
+                       {"mode", platform::mode_name(static_cast<platform::Mode>(b.mode()))},
+                       {"measured", array_of(b.measured().data(), 6)},
+                       {"position", array_of(b.position().data(), 3)},
+                       {"attitude", array_of(b.attitude().data(), 3)}};
+    }
+    return e;
   }
 
  private:
   std::mutex m_;
-  msg::AircraftMotion aircraft_s_;
-  msg::PlatformPose pose_s_;
-  msg::PlatformState state_s_;
+  msg::CueMonitor cues_s_;
+  msg::BaseMonitor base_s_;
+  bool have_cues_ = false, have_base_ = false;
   unsigned long long seq_ = 0;
-  bus::Reader<msg::AircraftMotion, msg::AircraftMotionPubSubType> aircraft_;
-  bus::Reader<msg::PlatformPose, msg::PlatformPosePubSubType> pose_;
-  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_;
+  bus::Reader<msg::CueMonitor, msg::CueMonitorPubSubType> cues_;
+  bus::Reader<msg::BaseMonitor, msg::BaseMonitorPubSubType> base_;
 };
 
 // A request as station::Api takes it.
@@ -296,8 +449,24 @@ double now_s() {
   return static_cast<double>(runtime::monotonic_ns()) * 1e-9;
 }
 
+// The page's files: installed beside the executable (PREFIX/share/motioncue/web), else the
+// source tree's (a build).
+std::string default_web_dir() {
+  const std::string installed = service::own_dir() + "/../share/motioncue/web";
+  return std::filesystem::exists(installed + "/station.html") ? installed : MOTIONCUE_WEB_DIR;
+}
+
+// $XDG_DATA_HOME/motioncue/sets, else ~/.local/share/motioncue/sets.
+std::string default_store_dir() {
+  const char* xdg = std::getenv("XDG_DATA_HOME");
+  const char* home = std::getenv("HOME");
+  const std::string base =
+      xdg && *xdg ? xdg : std::string(home && *home ? home : ".") + "/.local/share";
+  return base + "/motioncue/sets";
+}
+
 struct Options {
-  std::string listen, host, token, cert, key, web;
+  std::string listen, host, token, cert, key, web, store_dir;
   int port = 0;
   platform::Geometry geometry;
 };
@@ -323,6 +492,7 @@ Options options_of(const cli::Args& args) {
   if (!station::Api::valid_token(o.token))
     args.fail("--token-file", "the token must be at least 32 lower-case hex digits (128 bits)");
   o.web = args.get("--web");
+  o.store_dir = args.get("--store-dir");
   o.geometry = config::load_geometry(args.get("--geometry"));
   return o;
 }
@@ -340,7 +510,7 @@ class StationNode {
   StationNode(const cli::Args& args, Options o)
       : o_(std::move(o)),
         link_(args, kName, kName),
-        bus_(link_),
+        bus_(link_, o_.store_dir),
         api_(api_options(), bus_, [] { return random_hex(8); }),
         tap_(link_.participant()),
         limits_(limits_of(o_.geometry)) {
@@ -353,6 +523,7 @@ class StationNode {
     configure();
     if (!server_->bind_to_port(o_.host.c_str(), o_.port))  // before it says it is ready
       throw std::runtime_error("cannot listen on " + o_.listen + " (in use?)");
+    lengthen_backlog(o_.port);
   }
   void run();
 
@@ -366,7 +537,7 @@ class StationNode {
   service::InstructorLink link_;
   LinkBus bus_;
   station::Api api_;
-  CueTap tap_;
+  MonitorTap tap_;
   json limits_;
   std::unique_ptr<httplib::Server> server_;
   std::atomic<bool> stopping_{false};
@@ -390,8 +561,8 @@ station::ApiOptions StationNode::api_options() const {
 
 void StationNode::configure() {
   httplib::Server& s = *server_;
-  // Bounded threads: 16, of which streams take at most kMaxStreams (the rest answer requests).
-  s.new_task_queue = [] { return new httplib::ThreadPool(16); };
+  // A thread per connection, at most kMaxConnections; streams take at most kMaxStreams.
+  s.new_task_queue = [] { return new ConnectionPool; };
   s.set_payload_max_length(64 * 1024);
   s.set_read_timeout(5, 0);
   s.set_write_timeout(2, 0);  // a client that does not read is dropped, not waited on
@@ -421,9 +592,10 @@ void StationNode::serve(const httplib::Request& q, httplib::Response& res) {
   res.set_content(out.body, out.content_type);
 }
 
-// Server-sent events at most 30 a second; at most kMaxStreams streams; each ends when its client
-// goes, or stops reading (a write that waits 2 s on a full socket buffer ends it: the thread is
-// free).
+// Server-sent events: each new display sample once, at most 30 a second, and a keep-alive (the
+// newest again, "fresh": false) after half a second without one; at most kMaxStreams streams.
+// Each ends when its client goes, or stops reading (a write that waits 2 s on a full socket
+// buffer ends it: the thread is free).
 void StationNode::stream(const httplib::Request&, httplib::Response& res) {
   if (streams_.load() >= kMaxStreams) {
     res.status = 503;
@@ -432,17 +604,28 @@ void StationNode::stream(const httplib::Request&, httplib::Response& res) {
   }
   ++streams_;
   res.set_header("Cache-Control", "no-store");
+  struct Pace {
+    unsigned long long seen = 0;
+    double sent_at = -1;
+    math::Decimator due{30};
+  };
   res.set_chunked_content_provider(
       "text/event-stream",
-      [this, last = 0ull](std::size_t, httplib::DataSink& sink) mutable {
-        std::this_thread::sleep_for(std::chrono::milliseconds(34));  // at most 30 a second
-        if (stopping_) return false;
-        unsigned long long seq = 0;
-        json e = tap_.sample(&seq);
-        e["fresh"] = seq != last;
-        last = seq;
-        const std::string line = "data: " + e.dump() + "\n\n";
-        return sink.write(line.data(), line.size());
+      [this, pace = Pace{}](std::size_t, httplib::DataSink& sink) mutable {
+        for (;;) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          if (stopping_) return false;
+          const unsigned long long seq = tap_.seq();
+          const double now = now_s();
+          const bool fresh = seq != pace.seen;
+          if (fresh ? !pace.due.due(now) : now - pace.sent_at < 0.5) continue;
+          pace.seen = seq;
+          pace.sent_at = now;
+          json e = tap_.sample();
+          e["fresh"] = fresh;
+          const std::string line = "data: " + e.dump() + "\n\n";
+          return sink.write(line.data(), line.size());
+        }
       },
       [this](bool) { --streams_; });
 }
@@ -463,6 +646,7 @@ void StationNode::run() {
 }
 
 int run(cli::Args& args) {
+  raise_open_files();
   StationNode node(args, options_of(args));
   node.run();
   return 0;
@@ -481,7 +665,9 @@ int main(int argc, char** argv) {
             .option("--tls-key", "FILE.pem", "and this key")
             .option("--geometry", "FILE.yaml", "the motion base's geometry (the plots' limits)",
                     service::config_dir() + "/platform/default.yaml")
-            .option("--web", "DIR", "the page's files", MOTIONCUE_WEB_DIR);
+            .option("--web", "DIR", "the page's files", default_web_dir())
+            .option("--store-dir", "DIR", "where the page stores sets (NAME.yaml)",
+                    default_store_dir());
       },
       run, [](const cli::Args& a) { options_of(a); });
 }

@@ -4,7 +4,7 @@
 Runs motioncue-bench (end-to-end latency of the three hops at 500 Hz) in turn without and with a
 motioncue-station on the same domain serving two streaming clients (curl reading /api/stream), for
 several interleaved rounds, and prints a Markdown table of the chain's p50 and p99 in each, and
-the station's own CPU (from /proc, over the bench's run) with its two clients.
+the station's own CPU (from /proc, over the steady part of the bench's run) with its two clients.
 
 Usage: station_cost.py BUILD_DIR [--rounds N] [--seconds S] [--domain N] [--realtime]
 """
@@ -24,12 +24,21 @@ def cpu_s(pid):
     return (int(fields[11]) + int(fields[12])) / TICKS  # utime + stime
 
 
-def bench(bins, args):
+def bench(bins, args, station=None, cpu=None):
+    """The chain's p50 and p99; with `station`, its CPU (% of a core) over the steady part of the
+    run (from 5 s after the bench starts, its services' discovery over, to 2 s before it ends)
+    appended to `cpu`."""
     cmd = [os.path.join(bins, "motioncue-bench"), "--domain", str(args.domain), "--seconds",
            str(args.seconds), "--transports", "udp"]
     if args.realtime:
         cmd.append("--realtime")
-    out = subprocess.run(cmd, capture_output=True, text=True, timeout=args.seconds + 120).stdout
+    run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    if station is not None:
+        time.sleep(5)
+        c0, t0 = cpu_s(station.pid), time.time()
+        time.sleep(max(args.seconds - 7, 1))
+        cpu.append(100 * (cpu_s(station.pid) - c0) / (time.time() - t0))
+    out = run.communicate(timeout=args.seconds + 120)[0]
     m = re.search(r"p50\s+([\d.]+)\s*(µs|us|ms).*?p99\s+([\d.]+)\s*(µs|us|ms)", out, re.S)
     if not m:
         raise SystemExit("motioncue-bench did not report p50/p99:\n" + out)
@@ -67,9 +76,7 @@ def main():
     for k in range(args.rounds):
         rows["without"].append(bench(bins, args))
         st, clients = with_station(bins, args, 28090 + k)
-        c0, t0 = cpu_s(st.pid), time.time()
-        rows["with"].append(bench(bins, args))
-        cpu.append(100 * (cpu_s(st.pid) - c0) / (time.time() - t0))
+        rows["with"].append(bench(bins, args, st, cpu))
         for c in clients:
             c.terminate()
         st.send_signal(signal.SIGINT)
@@ -80,7 +87,7 @@ def main():
         print("| %s a station and two streaming clients | %s | %s |" % (
             name, ", ".join("%.0f" % r[0] for r in runs), ", ".join("%.0f" % r[1] for r in runs)))
     print()
-    print("station CPU with two streaming clients: %s %% of a core" %
+    print("station CPU with two streaming clients (the bench's steady part): %s %% of a core" %
           ", ".join("%.1f" % c for c in cpu))
 
 

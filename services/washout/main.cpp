@@ -23,10 +23,12 @@
 
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
+#include "MonitorPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
 #include "motioncue/follow/single_writer.hpp"
+#include "motioncue/math/boxcar.hpp"
 #include "motioncue/service/convert.hpp"
 #include "motioncue/service/handoff.hpp"
 #include "motioncue/service/match_watch.hpp"
@@ -212,7 +214,8 @@ class WashoutNode {
   void on_sample(const msg::AircraftMotion& a);  // 2, on the sample thread
   bool take_targets();                           // 1
   void say_resets();
-  void publish_status(bool due);  // 3
+  void publish_status(bool due);               // 3
+  void monitor(const msg::AircraftMotion& a);  // 2b, on the sample thread
 
   stages::WashoutStage stage_;  // the sample thread's alone
   service::RealtimeStart realtime_;
@@ -220,6 +223,7 @@ class WashoutNode {
   TargetsIntake targets_in_;
   bus::Writer<msg::PlatformPose, msg::PlatformPosePubSubType> pose_out_;
   bus::Writer<msg::ParamStatus, msg::ParamStatusPubSubType> status_out_;
+  bus::Writer<msg::CueMonitor, msg::CueMonitorPubSubType> monitor_out_;
   // Between this thread and the sample thread: accepted sets in, the effective set out.
   service::Handoff<washout::WashoutParams> target_box_{1}, effective_box_{1};
   std::atomic<double> t_last_{0};  // s: the last sample's time, for the status header
@@ -227,6 +231,10 @@ class WashoutNode {
   // The sample thread's.
   msg::PlatformPose pose_;
   unsigned long long seq_ = 0, samples_ = 0;
+  const double monitor_hz_;  // 0: no monitor stream
+  math::Decimator monitor_due_;
+  math::Boxcar<18> monitor_mean_;
+  msg::CueMonitor monitor_;
   bool hand_out_ = false;  // the effective set moved since it was last handed out
   washout::WashoutParams handed_;
   // This thread's.
@@ -249,6 +257,9 @@ WashoutNode::WashoutNode(cli::Args& args, const Config& cfg)
       targets_in_(part_, cfg.dt, cfg.initial),
       pose_out_(part_, bus::topic::kPlatformPose, part_.stream_profile()),
       status_out_(part_, bus::topic::kParamStatus, "state"),
+      monitor_out_(part_, bus::topic::kCueMonitor, "stream_be"),
+      monitor_hz_(args.get_double("--monitor-rate")),
+      monitor_due_(monitor_hz_ > 0 ? monitor_hz_ : 1),
       effective_(cfg.initial.params),
       motion_in_(part_, bus::topic::kAircraftMotion, part_.stream_profile(),
                  [this](const msg::AircraftMotion& a) { on_sample(a); }) {
@@ -281,9 +292,40 @@ void WashoutNode::on_sample(const msg::AircraftMotion& a) {
   pose_.deadline_misses(motion_in_.deadline_misses());
   service::derive_header(pose_.header(), a.header(), ++seq_);
   pose_out_.write(pose_);
+  if (monitor_hz_ > 0) monitor(a);
   ++samples_;
   hand_out_ |= stage_.take_moved();
   if (hand_out_ && effective_box_.try_put(stage_.effective())) hand_out_ = false;
+}
+
+// The display stream: the mean of what the aircraft gave and the washout commanded since the
+// last, at --monitor-rate on the stream's own time.
+void WashoutNode::monitor(const msg::AircraftMotion& a) {
+  std::array<double, 18> v{};
+  const auto put = [&v](std::size_t at, const std::array<double, 3>& x) {
+    for (std::size_t i = 0; i < 3; ++i) v[at + i] = x[i];
+  };
+  put(0, a.specific_force());
+  put(3, a.body_rate());
+  put(6, pose_.pilot_force());
+  put(9, pose_.body_rate());
+  put(12, pose_.position());
+  put(15, pose_.attitude());
+  monitor_mean_.add(v);
+  if (!monitor_due_.due(stage_.time())) return;
+  monitor_.samples(monitor_mean_.count());
+  v = monitor_mean_.take();
+  const auto get = [&v](std::size_t at, std::array<double, 3>& x) {
+    for (std::size_t i = 0; i < 3; ++i) x[i] = v[at + i];
+  };
+  get(0, monitor_.aircraft_force());
+  get(3, monitor_.aircraft_rate());
+  get(6, monitor_.pilot_force());
+  get(9, monitor_.body_rate());
+  get(12, monitor_.position());
+  get(15, monitor_.attitude());
+  monitor_.header() = pose_.header();
+  monitor_out_.write(monitor_);
 }
 
 void WashoutNode::run() {
@@ -369,6 +411,9 @@ int main(int argc, char** argv) {
                     service::config_dir() + "/platform/default.yaml")
             .flag("--realtime", "SCHED_FIFO and locked memory (root or RLIMIT_RTPRIO)")
             .option("--rate", "HZ", "nominal aircraft sample rate (guards dt)", "500")
+            .option("--monitor-rate", "HZ",
+                    "the display stream's rate (motioncue/cue_monitor; 0: none)", "30")
+            .range("--monitor-rate", 0, 100, "Hz")
             .range("--rate", 10, 10000, "Hz");
       },
       run, [](const cli::Args& a) { load(a); });

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """The browser station in a real browser (headless Chromium through Selenium) against the
-running suite on loopback: the page loads with the token and shows the mode; ENGAGE with its
-confirmation brings the base to ENGAGED; the plots change between two screenshots taken while
-flying; EMERGENCY STOP by key (Escape) and by button stops the base, checked on the platform's own
-state (the console's status) and its log. Every process is stopped at the end, pass or fail.
+running suite on loopback: the page without the token is refused; with it, it loads and shows the
+mode; an invalid parameter shows its reason and sends nothing; a set is stored from the page;
+ENGAGE with its confirmation brings the base to ENGAGED; the plots change between two screenshots
+taken while flying (kept, with one at tablet size, where the page must fit); EMERGENCY STOP by key
+(Escape) and by button stops the base, checked on the platform's own state (the console's status)
+and its log. Every process is stopped at the end, pass or fail.
 
 Usage: station_browser.py BUILD_DIR DOMAIN PORT [--screenshot FILE.png]
 """
@@ -99,6 +101,79 @@ def mode_is(driver, text, timeout=60):
         "the page never showed %r (it shows %r)" % (text, driver.find_element(By.ID, "mode").text))
 
 
+def clear_answer(d):
+    d.execute_script("document.getElementById('answer').textContent = '';")
+
+
+def answer_is(d, text, timeout=20):
+    WebDriverWait(d, timeout).until(
+        EC.text_to_be_present_in_element((By.ID, "answer"), text),
+        "the answer never said %r (it says %r)" % (text, d.find_element(By.ID, "answer").text))
+
+
+def invalid_parameter_sends_nothing(d, s):
+    """An out-of-bounds value shows its reason on the page, and no request reaches the
+    supervisor (it logs each one it gets)."""
+    d.find_element(By.CSS_SELECTOR, "#params-box summary").click()
+    field = WebDriverWait(d, 10).until(EC.presence_of_element_located(
+        (By.CSS_SELECTOR, 'input[data-name="sway_roll.W3"]')))
+    before = s.log("supervisor").count(": request ")
+    field.clear()
+    field.send_keys("1e9")
+    clear_answer(d)
+    d.find_element(By.CSS_SELECTOR, 'button[data-set="sway_roll.W3"]').click()
+    answer_is(d, "is outside")
+    assert "refused" in d.find_element(By.ID, "answer").get_attribute("class")
+    time.sleep(1)  # an absence: anything sent would have reached the supervisor by now
+    assert s.log("supervisor").count(": request ") == before, s.log("supervisor")
+    field.clear()
+    field.send_keys("60")  # and a valid one is sent and applied
+    clear_answer(d)
+    d.find_element(By.CSS_SELECTOR, 'button[data-set="sway_roll.W3"]').click()
+    answer_is(d, "params: done")
+    s.wait_log("supervisor", "applied", 10)
+    d.execute_script("document.getElementById('params-box').open = false; window.scrollTo(0, 0);")
+
+
+def store_a_set(d, store):
+    """The set stored from the page, under a name, in the station's directory; a second store
+    under that name is refused with the reason until 'replace' is ticked."""
+    d.find_element(By.ID, "store-name").send_keys("from-the-page")
+    clear_answer(d)
+    d.find_element(By.ID, "store").click()
+    answer_is(d, "params: done")
+    path = os.path.join(store, "from-the-page.yaml")
+    assert os.path.exists(path), os.listdir(store) if os.path.isdir(store) else store
+    with open(path) as f:
+        assert "sway_roll.W3 50 -> 60" in f.read(), "the stored set lacks the change"
+    clear_answer(d)
+    d.find_element(By.ID, "store").click()
+    answer_is(d, "stored already")
+    d.find_element(By.ID, "replace").click()
+    clear_answer(d)
+    d.find_element(By.ID, "store").click()
+    answer_is(d, "params: done")
+
+
+def fits_a_tablet(d, screenshot):
+    """At 768 x 1024 (a tablet, portrait) nothing is wider than the screen, and the emergency
+    stop is on it, whole, without scrolling."""
+    d.set_window_size(768, 1024)
+    time.sleep(0.5)  # the layout
+    wide = d.execute_script("return document.documentElement.scrollWidth - window.innerWidth")
+    over = d.execute_script(
+        "return Array.from(document.querySelectorAll('body *')).filter((e) =>"
+        " e.getBoundingClientRect().right > window.innerWidth + 1).slice(0, 5).map((e) =>"
+        " e.tagName + '#' + e.id + '.' + e.className + ' ' + Math.round(e.getBoundingClientRect().right));")
+    assert wide <= 0, "the page is %d px wider than a tablet's screen: %s" % (wide, over)
+    r = d.execute_script("const r = document.getElementById('estop').getBoundingClientRect();"
+                         "return [r.left, r.top, r.right, r.bottom, window.innerWidth];")
+    assert r[0] >= 0 and r[1] >= 0 and r[2] <= r[4] and r[3] <= 400, r
+    if screenshot:
+        d.save_screenshot(screenshot.replace(".png", "-tablet.png"))
+    d.set_window_size(1280, 720)
+
+
 def run(bins, domain, port, screenshot, tmp):
     s = Suite(bins, domain, tmp)
     d = None
@@ -110,12 +185,18 @@ def run(bins, domain, port, screenshot, tmp):
         s.start("washout", "--params", aw4g)
         s.start("flight", "--scenario", periodic_scenario(tmp), "--wait-subscribers", "1",
                 "--repeat", ready=False)
-        s.start("station", "--listen", "127.0.0.1:%d" % port)
+        store = os.path.join(tmp, "sets")
+        s.start("station", "--listen", "127.0.0.1:%d" % port, "--store-dir", store)
         url = re.search(r"open (http://\S+)", s.log("station")).group(1)
         d = browser()
+        d.get("http://127.0.0.1:%d/" % port)  # without the token
+        assert "the station's token is needed" in d.page_source, d.page_source[:300]
+        assert "EMERGENCY STOP" not in d.page_source, "the page without the token"
         d.get(url)
         mode_is(d, "MOTION PARKED")
         assert "token=" not in d.current_url, "the token left in the address bar"
+        invalid_parameter_sends_nothing(d, s)
+        store_a_set(d, store)
 
         d.find_element(By.ID, "engage").click()
         WebDriverWait(d, 10).until(EC.alert_is_present()).accept()  # the confirmation
@@ -128,6 +209,7 @@ def run(bins, domain, port, screenshot, tmp):
         if screenshot:
             with open(screenshot, "wb") as f:
                 f.write(second)
+        fits_a_tablet(d, screenshot)
 
         d.find_element(By.TAG_NAME, "body").send_keys(Keys.ESCAPE)  # the key
         mode_is(d, "EMERGENCY STOP")

@@ -15,7 +15,7 @@ motioncue_test(test_offline SOURCES offline/test_track_csv.cpp offline/test_flig
 motioncue_test(test_platform
   SOURCES platform/test_kinematics.cpp platform/test_limiter.cpp platform/test_motion_base.cpp
           platform/test_base_safety.cpp platform/test_golden.cpp
-          platform/test_geometry_yaml.cpp platform/test_moog.cpp platform/test_moog_driver.cpp platform/test_frame_template.cpp platform/test_template_driver.cpp
+          platform/test_geometry_yaml.cpp platform/test_moog.cpp platform/test_moog_driver.cpp platform/test_frame_template.cpp platform/test_template_driver.cpp platform/test_head_cues.cpp
   LIBS motioncue_platform motioncue_config)
 motioncue_test(test_supervisor SOURCES supervisor/test_supervisor.cpp LIBS motioncue_supervisor motioncue_config)
 motioncue_test(test_service SOURCES service/test_convert.cpp service/test_console_text.cpp service/test_child_process.cpp

@@ -6,6 +6,7 @@
 
 #include "motioncue/math/frames.hpp"
 #include "motioncue/platform/actuator_transform.hpp"
+#include "motioncue/platform/head_cues.hpp"
 #include "motioncue/platform/motion_base.hpp"
 #include "motioncue/washout/washout_filter.hpp"
 
@@ -222,18 +223,13 @@ std::vector<OmctPoint> omct_run(const washout::WashoutParams& params,
         out[k][static_cast<std::size_t>(3 + i)] = f_rec[k][i];
       }
   } else {
-    std::vector<Vec3> head(N);
-    for (std::size_t k = 0; k < N; ++k)
-      head[k] = S_rec[k] + rotation_is(EulerTrig(b_rec[k])) * geometry.pilot_head;
-    for (std::size_t k = 1; k + 1 < N; ++k) {
-      const EulerTrig tr(b_rec[k]);
-      const Vec3 bd = (b_rec[k + 1] - b_rec[k - 1]) / (2 * h);
-      const Vec3 w = body_rates_from_euler_rates(tr, bd);
-      const Vec3 a = (head[k + 1] - 2 * head[k] + head[k - 1]) / (h * h);
-      const Vec3 f = rotation_is(tr).transpose() * (a - Vec3(0, 0, kGravity));
+    for (std::size_t k = 1; k + 1 < N; ++k) {  // the station's derivation of the achieved cues
+      const platform::HeadCues c =
+          platform::head_cues({S_rec[k - 1], b_rec[k - 1]}, {S_rec[k], b_rec[k]},
+                              {S_rec[k + 1], b_rec[k + 1]}, h, h, geometry.pilot_head);
       for (int i = 0; i < 3; ++i) {
-        out[k][static_cast<std::size_t>(i)] = w[i];
-        out[k][static_cast<std::size_t>(3 + i)] = f[i];
+        out[k][static_cast<std::size_t>(i)] = c.w[i];
+        out[k][static_cast<std::size_t>(3 + i)] = c.f[i];
       }
     }
   }

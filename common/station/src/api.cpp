@@ -114,6 +114,12 @@ std::string set_values(const json& set, ParamChange& c) {
 
 }  // namespace
 
+bool set_name(const std::string& name) {
+  return !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
+  });
+}
+
 Api::Api(ApiOptions o, Bus& bus, std::function<std::string()> new_session)
     : o_(std::move(o)), bus_(bus), new_session_(std::move(new_session)), bucket_(o_.burst) {}
 
@@ -189,6 +195,7 @@ Response Api::route(const Request& r, double now_s) {
     if (r.path == "/api/state") return out.body = bus_.state().dump(), out;
     if (r.path == "/api/params") return out.body = bus_.params().dump(), out;
     if (r.path == "/api/history") return out.body = bus_.history().dump(), out;
+    if (r.path == "/api/sets") return out.body = bus_.sets().dump(), out;
     return error(404, "no such resource");
   }
   if (r.method != "POST") return error(405, "only GET and POST");
@@ -237,12 +244,17 @@ Response Api::command(const Request& r, const json& body) {
     if (scenario && !(why = text_field(body, "scenario", &name)).empty()) return error(400, why);
     return answered(bus_.flight(text, name, source));
   }
-  // /api/params: exactly one of set, load, store, pilot.
-  if (!(why = fields_of(body, {"set", "load", "store", "pilot"}, {})).empty())
+  // /api/params: exactly one of set, load, store (with replace, or not), pilot.
+  if (!(why = fields_of(body, {"set", "load", "store", "pilot", "replace"}, {})).empty())
     return error(400, why);
-  if (body.size() != 1) return error(400, "exactly one of 'set', 'load', 'store', 'pilot'");
+  const bool replace = body.contains("replace");
+  if (replace && !body.contains("store")) return error(400, "only a store takes 'replace'");
+  if (replace && !body["replace"].is_boolean())
+    return error(400, "'replace' must be true or false");
+  if (body.size() != (replace ? 2u : 1u))
+    return error(400, "exactly one of 'set', 'load', 'store', 'pilot'");
   ParamChange c;
-  const std::string key = body.begin().key();
+  const std::string key = body.contains("store") ? "store" : body.begin().key();
   if (key == "set") {
     if (!(why = set_values(body["set"], c)).empty()) return error(400, why);
   } else {
@@ -250,6 +262,9 @@ Response Api::command(const Request& r, const json& body) {
     c.kind = key == "load"    ? ParamChange::Kind::kLoad
              : key == "store" ? ParamChange::Kind::kStore
                               : ParamChange::Kind::kPilot;
+    if (key != "pilot" && !set_name(c.name))
+      return error(400, "'" + key + "' must be a set's name: 1 to 64 letters, digits, '_' or '-'");
+    c.replace = replace && body["replace"].get<bool>();
   }
   return answered(bus_.params(c, source));
 }

@@ -6,6 +6,10 @@
 const SPAN_S = 20;
 let limits = null, state = null, alarmAcked = "";
 const $ = (id) => document.getElementById(id);
+// Text from the wire (names, reasons, history) goes into HTML escaped: another participant on the
+// bus wrote it.
+const esc = (t) => String(t).replace(/[&<>"']/g, (c) =>
+    ({"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;"})[c]);
 
 history.replaceState(null, "", "/");  // the token stays in the cookie, not in the address bar
 
@@ -47,10 +51,10 @@ function showState(s) {
   $("fault").textContent = s.platform && s.platform.fault ? s.platform.fault : "";
   const items = [];
   const age = (x) => x && x.age_s >= 2 ? " <span class=stale>(silent " + Math.round(x.age_s) + " s)</span>" : "";
-  if (s.supervisor) items.push("set " + s.supervisor.set + " | pilot " + s.supervisor.pilot + age(s.supervisor));
+  if (s.supervisor) items.push("set " + esc(s.supervisor.set) + " | pilot " + esc(s.supervisor.pilot) + age(s.supervisor));
   if (s.washout && s.washout.rate_limiting) items.push("<span class=ramping>RATE LIMITING</span>");
-  if (s.flight) items.push("flight " + s.flight.scenario + (s.flight.frozen ? " FROZEN" : "") + age(s.flight));
-  if (s.unseen) items.push("<span class=stale>CANNOT SEE " + s.unseen + "</span>");
+  if (s.flight) items.push("flight " + esc(s.flight.scenario) + (s.flight.frozen ? " FROZEN" : "") + age(s.flight));
+  if (s.unseen) items.push("<span class=stale>CANNOT SEE " + esc(s.unseen) + "</span>");
   $("items").innerHTML = items.join(" ");
   let alarm = "";
   if (!s.platform) alarm = "platform lost";
@@ -78,15 +82,15 @@ const samples = [];
 function graph(id, labels, title, range) {
   return new Dygraph($(id), [[0].concat(labels.map(() => 0))], {
     labels: ["t"].concat(labels), title: title, legend: "never", valueRange: range || null,
-    colors: labels.length === 2 ? ["#999", "#1f5fbf"] : null, strokeWidth: 1.5,
+    colors: labels.length === 3 ? ["#999", "#1f5fbf", "#e07000"] : null, strokeWidth: 1.5,
     titleHeight: 18, axisLabelFontSize: 10, animatedZooms: false});
 }
 const axes = ["x", "y", "z"];
 const cueGraphs = [];
 ["fx", "fy", "fz"].forEach((n, i) => cueGraphs.push(
-    [graph("p-" + n, ["aircraft", "simulator"], "f" + axes[i] + " (m/s²)"), "f", i]));
+    [graph("p-" + n, ["aircraft", "commanded", "achieved"], "f" + axes[i] + " (m/s²)"), "f", i]));
 ["p", "q", "r"].forEach((n, i) => cueGraphs.push(
-    [graph("p-" + n, ["aircraft", "simulator"], n + " (rad/s)"), "w", i]));
+    [graph("p-" + n, ["aircraft", "commanded", "achieved"], n + " (rad/s)"), "w", i]));
 let lenGraph = null, poseGraphs = null;
 
 function makeLimitGraphs() {
@@ -109,13 +113,17 @@ function redraw() {
   if (samples.length < 2) return;
   const t0 = samples[samples.length - 1].wall;
   const rows = samples.filter((s) => t0 - s.wall <= SPAN_S);
+  // A part not heard from yet (null) is drawn as a gap.
+  const at = (part, key, i) => part ? part[key][i] : null;
   for (const [g, key, i] of cueGraphs)
-    g.updateOptions({file: rows.map((s) => [s.wall - t0, s.aircraft[key][i], s.simulator[key][i]])});
+    g.updateOptions({file: rows.map((s) => [s.wall - t0, at(s.aircraft, key, i),
+                                             at(s.simulator, key, i), at(s.achieved, key, i)])});
   if (!limits) return;
   if (!lenGraph) makeLimitGraphs();
-  lenGraph.updateOptions({file: rows.map((s) => [(s.wall - t0)].concat(s.platform.measured))});
-  const cmd = (s, i) => i < 3 ? s.simulator.position[i] : s.simulator.attitude[i - 3];
-  const got = (s, i) => i < 3 ? s.platform.position[i] : s.platform.attitude[i - 3];
+  lenGraph.updateOptions({file: rows.map((s) => [(s.wall - t0)].concat(
+      s.platform ? s.platform.measured : [null, null, null, null, null, null]))});
+  const cmd = (s, i) => i < 3 ? at(s.simulator, "position", i) : at(s.simulator, "attitude", i - 3);
+  const got = (s, i) => i < 3 ? at(s.platform, "position", i) : at(s.platform, "attitude", i - 3);
   poseGraphs.forEach((g, i) => g.updateOptions({file: rows.map((s) => [
       s.wall - t0, cmd(s, i), got(s, i), limits.reach[i][0], limits.reach[i][1]])}));
 }
@@ -137,9 +145,9 @@ async function loadParams() {
   const params = await r.json();
   let html = "<table><tr><th>name</th><th>value</th><th>unit</th><th>effective</th><th></th></tr>";
   for (const p of params)
-    html += `<tr title="${p.description}"><td>${p.name}</td><td><input data-name="${p.name}" ` +
+    html += `<tr title="${esc(p.description)}"><td>${esc(p.name)}</td><td><input data-name="${esc(p.name)}" ` +
             `data-min="${p.min}" data-max="${p.max}" value="${p.target ?? ""}"></td>` +
-            `<td>${p.unit}</td><td>${p.effective ?? ""}</td><td><button data-set="${p.name}">set</button></td></tr>`;
+            `<td>${esc(p.unit)}</td><td>${p.effective ?? ""}</td><td><button data-set="${esc(p.name)}">set</button></td></tr>`;
   $("params").innerHTML = html + "</table>";
   $("params").querySelectorAll("button[data-set]").forEach((b) => b.onclick = () => {
     const input = $("params").querySelector(`input[data-name="${b.dataset.set}"]`);
@@ -157,7 +165,8 @@ async function loadHistory() {
   const r = await fetch("/api/history", {credentials: "same-origin"});
   if (!r.ok) return;
   $("history").innerHTML = (await r.json()).map((c) =>
-      `<li>${new Date(c.wall_time_ns / 1e6).toLocaleTimeString()} ${c.what} by ${c.who} (says ${c.source})</li>`).join("");
+      `<li>${new Date(c.wall_time_ns / 1e6).toLocaleTimeString()} ${esc(c.what)} by ${esc(c.who)} ` +
+      `(says ${esc(c.source)})</li>`).join("");
 }
 
 function emergencyStop() { post("/api/motion", {command: "emergency_stop"}); }
@@ -170,13 +179,32 @@ $("freeze").onclick = () => post("/api/flight", {command: "freeze"});
 $("resume").onclick = () => post("/api/flight", {command: "resume"});
 $("fly").onclick = () => post("/api/flight", {command: "scenario", scenario: $("scenario").value});
 $("load").onclick = () => post("/api/params", {load: $("set-name").value});
+$("store").onclick = async () => {
+  const body = {store: $("store-name").value};
+  if ($("replace").checked) body.replace = true;
+  if (await post("/api/params", body)) loadSets();
+};
+async function loadSets() {  // the names a load can take, offered as the field's choices
+  const r = await fetch("/api/sets", {credentials: "same-origin"});
+  if (!r.ok) return;
+  const sets = await r.json();
+  $("sets").innerHTML = sets.stored.concat(sets.shipped).map((n) => `<option value="${esc(n)}">`).join("");
+}
 $("pilot").onclick = () => post("/api/params", {pilot: $("pilot-name").value});
 $("ack").onclick = () => { alarmAcked = $("alarm-text").textContent; $("alarm").hidden = true;
                            if (beeping) { clearInterval(beeping); beeping = null; } };
 $("params-box").ontoggle = loadParams;
 $("history-box").ontoggle = loadHistory;
 
+// The plots take their new width when the window (a tablet turned) changes size.
+window.addEventListener("resize", () => {
+  for (const [g] of cueGraphs) g.resize();
+  if (lenGraph) lenGraph.resize();
+  if (poseGraphs) poseGraphs.forEach((g) => g.resize());
+});
+
 pollState();
+loadSets();
 setInterval(pollState, 250);
 setInterval(redraw, 100);
 stream();

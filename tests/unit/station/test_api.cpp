@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "motioncue/math/boxcar.hpp"
 #include "motioncue/station/api.hpp"
 
 namespace motioncue::station {
@@ -19,6 +20,9 @@ struct Spy final : Bus {
   nlohmann::json state() override { return {{"mode", "PARKED"}}; }
   nlohmann::json params() override { return nlohmann::json::array(); }
   nlohmann::json history() override { return nlohmann::json::array(); }
+  nlohmann::json sets() override {
+    return {{"shipped", {"CW"}}, {"stored", nlohmann::json::array()}};
+  }
   Answer motion(const std::string& c, const std::string& source) override {
     sent.push_back("motion " + c + " (" + source + ")");
     return answer;
@@ -28,9 +32,10 @@ struct Spy final : Bus {
     return answer;
   }
   Answer params(const ParamChange& c, const std::string&) override {
-    std::string what = "params";
+    const char* kinds[] = {"set", "load", "store", "pilot"};
+    std::string what = std::string("params ") + kinds[static_cast<int>(c.kind)];
     for (const auto& [n, v] : c.values) what += " " + n + "=" + std::to_string(v);
-    sent.push_back(what + (c.name.empty() ? "" : " " + c.name));
+    sent.push_back(what + (c.name.empty() ? "" : " " + c.name) + (c.replace ? " replace" : ""));
     return answer;
   }
   std::vector<std::string> sent;
@@ -147,6 +152,13 @@ TEST_F(StationApi, BadBodiesGet4xxWithTheReasonAndNothingIsSent) {
       {"/api/params", R"({"set": {"sway_roll.nothing": 1}})"},
       {"/api/params", R"({"set": {"sway_roll.G1": "one"}})"},
       {"/api/params", R"({"set": {}})"},
+      {"/api/params", R"({"store": "../../etc/motioncue/x"})"},  // a name, never a path
+      {"/api/params", R"({"load": "/etc/passwd"})"},
+      {"/api/params", R"({"load": "my.set"})"},
+      {"/api/params", R"({"store": ""})"},
+      {"/api/params", R"({"load": "CW", "replace": true})"},
+      {"/api/params", R"({"store": "mine", "replace": 1})"},
+      {"/api/params", R"({"store": "mine", "replace": true, "pilot": "x"})"},
   };
   for (const auto& [path, body] : bad) {
     const Response out = send(post(path, body));
@@ -169,7 +181,22 @@ TEST_F(StationApi, AnOutOfBoundsParameterIsRefusedBeforeSending) {
   EXPECT_NE(out.body.find("sway_roll.G1: 1000000000.0 is outside"), std::string::npos) << out.body;
   EXPECT_TRUE(spy.sent.empty());
   EXPECT_EQ(send(post("/api/params", R"({"set": {"sway_roll.G1": 0.5}})")).status, 200);
-  EXPECT_EQ(spy.sent, std::vector<std::string>{"params sway_roll.G1=0.500000"});
+  EXPECT_EQ(spy.sent, std::vector<std::string>{"params set sway_roll.G1=0.500000"});
+}
+
+TEST_F(StationApi, ASetIsLoadedAndStoredByNameAndReplacedOnlyWhenAsked) {
+  EXPECT_EQ(send(post("/api/params", R"({"load": "AW4G"})")).status, 200);
+  EXPECT_EQ(send(post("/api/params", R"({"store": "pilot-a_2"})")).status, 200);
+  EXPECT_EQ(send(post("/api/params", R"({"replace": true, "store": "pilot-a_2"})")).status, 200);
+  EXPECT_EQ(send(post("/api/params", R"({"store": "pilot-a_2", "replace": false})")).status, 200);
+  EXPECT_EQ(spy.sent,
+            (std::vector<std::string>{"params load AW4G", "params store pilot-a_2",
+                                      "params store pilot-a_2 replace", "params store pilot-a_2"}));
+  Request r = post("/api/sets", "");
+  r.method = "GET";
+  const Response sets = send(r);
+  EXPECT_EQ(sets.status, 200);
+  EXPECT_EQ(sets.body, R"({"shipped":["CW"],"stored":[]})");
 }
 
 TEST_F(StationApi, EachCommandAnswersWithWhatTheBusGot) {
@@ -197,11 +224,26 @@ TEST_F(StationApi, PostsAreRateBounded) {
 }
 
 TEST(Decimator, AtMost30ASecondFromAFasterStreamWithoutDrift) {
-  Decimator d(30);
+  motioncue::math::Decimator d(30);
   int due = 0;
   for (int k = 0; k < 2500; ++k) due += d.due(k * 0.004);  // 250 Hz for 10 s
   EXPECT_GE(due, 299);
   EXPECT_LE(due, 301);
+  EXPECT_TRUE(d.due(0.5));  // time gone back (a new run): due at once, and from there
+  EXPECT_FALSE(d.due(0.52));
+  EXPECT_TRUE(d.due(0.534));
+}
+
+TEST(Boxcar, TheMeanSinceTheLastTake) {
+  motioncue::math::Boxcar<2> b;
+  EXPECT_EQ(b.take(), (std::array<double, 2>{0, 0}));
+  b.add({1, -2});
+  b.add({3, 4});
+  EXPECT_EQ(b.count(), 2u);
+  EXPECT_EQ(b.take(), (std::array<double, 2>{2, 1}));
+  EXPECT_EQ(b.count(), 0u);
+  b.add({5, 5});
+  EXPECT_EQ(b.take(), (std::array<double, 2>{5, 5}));
 }
 
 TEST(Api, ATokenIsAtLeast128BitsOfHex) {

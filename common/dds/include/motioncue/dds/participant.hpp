@@ -48,6 +48,9 @@ inline constexpr const char* kParamStatus = "motioncue/param_status";
 inline constexpr const char* kMotionCommand = "motioncue/motion_command";
 inline constexpr const char* kParamRequest = "motioncue/param_request";
 inline constexpr const char* kSupervisorStatus = "motioncue/supervisor_status";
+// Display streams (idl/Monitor.idl): the washout's cues and the base's achieved motion, 30 Hz.
+inline constexpr const char* kCueMonitor = "motioncue/cue_monitor";
+inline constexpr const char* kBaseMonitor = "motioncue/base_monitor";
 }  // namespace topic
 
 // A sample's writer (its GUID, 16 bytes), and a matched endpoint's, from its instance handle.

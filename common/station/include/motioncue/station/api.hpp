@@ -54,8 +54,13 @@ struct Answer {
 struct ParamChange {
   enum class Kind { kSet, kLoad, kStore, kPilot } kind = Kind::kSet;
   std::vector<std::pair<std::string, double>> values;  // kSet: name and value in the file unit
-  std::string name;  // kLoad, kStore: a set's name or path; kPilot: a profile's name
+  std::string name;      // kLoad, kStore: a set's name (set_name()); kPilot: a profile's name
+  bool replace = false;  // kStore: replace a set stored before under that name
 };
+
+// A set's name as the station takes it: 1 to 64 letters, digits, '_' and '-' (never a path: the
+// station reads and writes sets in its own directories only).
+bool set_name(const std::string& name);
 
 // What the station does on the bus. The command calls wait (bounded) for their answers and are
 // made on the HTTP threads, never on a DDS callback.
@@ -65,6 +70,8 @@ class Bus {
   virtual nlohmann::json state() = 0;
   virtual nlohmann::json params() = 0;
   virtual nlohmann::json history() = 0;
+  // The sets a load can name: {"shipped": [...], "stored": [...]}.
+  virtual nlohmann::json sets() = 0;
   // command: engage, park, emergency_stop, reset. source: the session, for the services' logs.
   virtual Answer motion(const std::string& command, const std::string& source) = 0;
   // command: freeze, resume, scenario (with its name or path).
@@ -115,22 +122,6 @@ class Api {
   double bucket_, bucket_t_ = 0;
   bool bucket_started_ = false;
   std::atomic<unsigned long long> refused_{0};
-};
-
-// At most `max_hz` samples a second from a faster stream: due() says whether this one goes.
-class Decimator {
- public:
-  explicit Decimator(double max_hz) : period_(1.0 / max_hz) {}
-  bool due(double now_s) {
-    if (started_ && now_s - last_ < period_) return false;
-    last_ = started_ && now_s - last_ < 2 * period_ ? last_ + period_ : now_s;  // no drift
-    started_ = true;
-    return true;
-  }
-
- private:
-  double period_, last_ = 0;
-  bool started_ = false;
 };
 
 }  // namespace motioncue::station

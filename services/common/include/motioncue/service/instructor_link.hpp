@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
 #include "PlatformPubSubTypes.h"
 #include "motioncue/cli/args.hpp"
