@@ -147,10 +147,12 @@ TEST(OfflineRunnerGeometry, AddsActuatorLengthsAndLimitFlags) {
 }
 
 // --base: the platform's servo over the simulated base, as deployed, engaged before the track.
-// A gentle input is followed within millimetres and the brake never acts; the 10 deg roll drives
-// actuators into the soft zone, where the base's brake envelope acts (counted), and the measured
-// lengths stay inside the stroke, the base ENGAGED throughout.
-TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedAndItsBrakeIsCounted) {
+// A gentle input is followed within 3 mm, the 10 deg roll within 7 mm, and the roll at five times
+// its intensity, its actuators driven to the soft zone at both ends, within 15 mm inside the
+// stroke: ENGAGED throughout, and the brake never overrides the tracking. (Before the tracking's
+// bandwidth was set against its jerk bound, the 10 deg roll's tracking limit-cycled mid-stroke,
+// the brake overriding it 1999 ticks: this test counted that as the soft zone at work.)
+TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedWithoutItsBrake) {
   const std::string out = temp_path("base") + ".csv";
   const auto gentle = fly("vert-double-pulse", "CW", out, "--base");
   ASSERT_EQ(gentle.exit_code, 0) << gentle.output;
@@ -162,18 +164,29 @@ TEST(OfflineRunnerGeometry, TheBaseFollowsAsDeployedAndItsBrakeIsCounted) {
   Table t = read_table(out);
   for (int i = 1; i <= 6; ++i)
     for (std::size_t k = 0; k < t.rows; ++k)
-      ASSERT_NEAR(t["m" + std::to_string(i)][k], t["l" + std::to_string(i)][k], 0.005) << k;
+      ASSERT_NEAR(t["m" + std::to_string(i)][k], t["l" + std::to_string(i)][k], 0.003) << k;
 
-  const auto roll = fly("uncoordinated-roll", "AW4G", out, "--base");
-  ASSERT_EQ(roll.exit_code, 0) << roll.output;
-  EXPECT_EQ(roll.output.find("brake overrides 0,"), std::string::npos) << roll.output;
-  EXPECT_NE(roll.output.find("faults 0, final mode ENGAGED"), std::string::npos) << roll.output;
-  t = read_table(out);
-  for (std::size_t k = 0; k < t.rows; ++k) {
-    ASSERT_EQ(t["mode"][k], 2) << "row " << k << " not ENGAGED";
-    for (int i = 1; i <= 6; ++i) {
-      ASSERT_GE(t["m" + std::to_string(i)][k], 0.722);
-      ASSERT_LE(t["m" + std::to_string(i)][k], 1.042);
+  for (const auto& [intensity, within] : {std::pair<double, double>{1, 0.007}, {5, 0.015}}) {
+    const auto roll =
+        fly("uncoordinated-roll", "AW4G", out, "--base --intensity " + std::to_string(intensity));
+    ASSERT_EQ(roll.exit_code, 0) << roll.output;
+    EXPECT_NE(roll.output.find("brake overrides 0,"), std::string::npos) << roll.output;
+    EXPECT_NE(roll.output.find("faults 0, final mode ENGAGED"), std::string::npos) << roll.output;
+    t = read_table(out);
+    double lo = 1, hi = 0;
+    for (std::size_t k = 0; k < t.rows; ++k) {
+      ASSERT_EQ(t["mode"][k], 2) << "row " << k << " not ENGAGED";
+      for (int i = 1; i <= 6; ++i) {
+        const double m = t["m" + std::to_string(i)][k];
+        ASSERT_GE(m, 0.722);
+        ASSERT_LE(m, 1.042);
+        ASSERT_NEAR(m, t["l" + std::to_string(i)][k], within) << intensity << " row " << k;
+        lo = std::min(lo, m), hi = std::max(hi, m);
+      }
+    }
+    if (intensity > 1) {
+      EXPECT_LT(lo, 0.76) << "the five-fold roll did not reach the soft zone";
+      EXPECT_GT(hi, 1.02) << "the five-fold roll did not reach the soft zone";
     }
   }
   std::remove(out.c_str());

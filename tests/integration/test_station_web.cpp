@@ -261,9 +261,10 @@ class StreamReader {
 // engaged, the specific force at the pilot's head from the measured lengths is gravity plus the
 // motion, it follows the commanded one (heave: the error's 90th percentile under 0.4 of the
 // motion's rms; measured 0.006 against 0.079 m/s^2), and the achieved pose follows the commanded
-// pose (2.5 mm). (Not the turbulent approach: there the base's brake envelope overrides its
-// tracking now and then, mid-stroke, and the achieved cue departs from the commanded by several
-// m/s^2: seen on these plots, and left as a finding for the base's reference.)
+// pose (2.5 mm). (These plots showed the base's tracking limit-cycling mid-stroke, 3 Hz and
+// several m/s^2, on the turbulent approach and the periodic flight: fixed in the base's
+// reference, kTrackingBandwidth. The turbulent approach's gusts are beyond the base's own
+// response, so its heave error is a measure of the base, not of these streams.)
 TEST(Station, TheStreamCarriesTheCuesTheBaseAchieves) {
   Suite s(90, "station_cues");
   s.start_ready("supervisor", {"--params", washout_config("AW4G")});

@@ -40,9 +40,16 @@ bool brake_viable(const RefState& s, const ReferenceLimits& lim, double dt);
 // against the brake itself).
 bool brake_clearly_viable(const RefState& s, const ReferenceLimits& lim, double dt);
 
-// Bandwidth of the tracking law (rad/s): fast against the 500 Hz command staircase, slow against
-// the 1 kHz servo tick (omega dt = 0.06).
-inline constexpr double kTrackingBandwidth = 60.0;
+// Bandwidth of the tracking law (rad/s), chosen against the jerk bound: the law asks for a jerk
+// of about omega^3 times its position error, and above j / omega^3 the jerk limit slews it. A
+// slewed second-order loop lags and limit-cycles: at 60 rad/s (0.46 mm) it did, mid-stroke, at
+// about 3 Hz, with the brake overriding it (5233 ticks of the touch-and-go flight offline, the
+// base 45-66 mm off a periodic flight's commands, +-10 m/s^2 at the pilot's head; 40 rad/s still
+// did on the 10 deg roll). At 20 rad/s the loop stays linear up to 12.5 mm of error, ten times
+// what it meets; the feedforward of the command's speed and acceleration carries the motion, so
+// the base follows within 3 to 6 mm (tests/behaviour/test_offline_runner.cpp). Slow against the
+// 1 kHz tick (omega dt = 0.02).
+inline constexpr double kTrackingBandwidth = 20.0;
 
 // One tick toward the target. Returns true when the tracking step was not viable and the brake
 // step was taken instead.
