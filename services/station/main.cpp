@@ -31,7 +31,6 @@
 #include "motioncue/config/driver_yaml.hpp"
 #include "motioncue/config/geometry_yaml.hpp"
 #include "motioncue/config/washout_yaml.hpp"
-#include "motioncue/math/boxcar.hpp"
 #include "motioncue/platform/workspace.hpp"
 #include "motioncue/service/instructor_link.hpp"
 #include "motioncue/service/service.hpp"
@@ -592,8 +591,9 @@ void StationNode::serve(const httplib::Request& q, httplib::Response& res) {
   res.set_content(out.body, out.content_type);
 }
 
-// Server-sent events: each new display sample once, at most 30 a second, and a keep-alive (the
-// newest again, "fresh": false) after half a second without one; at most kMaxStreams streams.
+// Server-sent events: the newest display sample at most 30 a second (a slot every 1/30 s, sent
+// when a sample came since the last), and a keep-alive (the newest again, "fresh": false) after
+// half a second without one; at most kMaxStreams streams.
 // Each ends when its client goes, or stops reading (a write that waits 2 s on a full socket
 // buffer ends it: the thread is free).
 void StationNode::stream(const httplib::Request&, httplib::Response& res) {
@@ -606,21 +606,24 @@ void StationNode::stream(const httplib::Request&, httplib::Response& res) {
   res.set_header("Cache-Control", "no-store");
   struct Pace {
     unsigned long long seen = 0;
-    double sent_at = -1;
-    math::Decimator due{30};
+    std::chrono::steady_clock::time_point slot = std::chrono::steady_clock::now(), sent_at;
   };
   res.set_chunked_content_provider(
       "text/event-stream",
       [this, pace = Pace{}](std::size_t, httplib::DataSink& sink) mutable {
+        // Woken once a slot (30 a second), not on every sample: the newest, if new.
+        const auto period = std::chrono::microseconds(1'000'000 / 30);
         for (;;) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+          pace.slot += period;
+          const auto now = std::chrono::steady_clock::now();
+          if (pace.slot < now) pace.slot = now;  // no catching up after a stall
+          std::this_thread::sleep_until(pace.slot);
           if (stopping_) return false;
           const unsigned long long seq = tap_.seq();
-          const double now = now_s();
           const bool fresh = seq != pace.seen;
-          if (fresh ? !pace.due.due(now) : now - pace.sent_at < 0.5) continue;
+          if (!fresh && pace.slot - pace.sent_at < std::chrono::milliseconds(500)) continue;
           pace.seen = seq;
-          pace.sent_at = now;
+          pace.sent_at = pace.slot;
           json e = tap_.sample();
           e["fresh"] = fresh;
           const std::string line = "data: " + e.dump() + "\n\n";

@@ -11,6 +11,7 @@ Usage: station_browser.py BUILD_DIR DOMAIN PORT [--screenshot FILE.png]
 """
 import os
 import re
+import resource
 import signal
 import subprocess
 import sys
@@ -22,10 +23,19 @@ from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
 from selenium.webdriver.support import expected_conditions as EC
+from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.support.ui import WebDriverWait
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIGS = os.path.join(HERE, "..", "..", "configs")
+
+
+LOOP_SERVICES = ("flight", "washout", "actuators", "platform")
+
+
+def realtime_permitted():
+    """Whether this process may give its children SCHED_FIFO (root, or an RLIMIT_RTPRIO)."""
+    return os.geteuid() == 0 or resource.getrlimit(resource.RLIMIT_RTPRIO)[0] > 0
 
 
 class Suite:
@@ -34,6 +44,12 @@ class Suite:
 
     def start(self, svc, *args, ready=True):
         log = open(os.path.join(self.tmp, svc + ".log"), "w")
+        # The loop services real-time wherever the test may give it, as the C++ tests' suites
+        # (tests/integration/suite_fixture.hpp) run them: at normal priority, beside the other
+        # tests of a ctest -j2 run, the chain stalled past the base's 50 ms watchdog and the base
+        # faulted mid-test ("actuator commands stopped").
+        if svc in LOOP_SERVICES and realtime_permitted():
+            args = (*args, "--realtime")
         p = subprocess.Popen([os.path.join(self.bins, "motioncue-" + svc), "--domain", self.domain,
                               *args], stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         self.procs.append((svc, p))
@@ -247,7 +263,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         try:
             return run(bins, int(sys.argv[2]), int(sys.argv[3]), screenshot, tmp)
-        except AssertionError as e:
+        except (AssertionError, TimeoutException) as e:
             print("station_browser: FAILED: %s" % e)
             for svc in ("station", "platform"):
                 print("--- %s.log\n%s" % (svc, open(os.path.join(tmp, svc + ".log")).read()[-3000:]))
