@@ -95,8 +95,8 @@ TEST(Deploy, EveryExampleServiceFileIsValid) {
   Suite s(0, "bad_example");
   const std::string pki = s.dir() + "/pki";
   ASSERT_EQ(run_command(kSource + "/deploy/security/make-pki.sh " + pki).exit_code, 0);
-  for (const std::string svc :
-       {"flight", "flightgear", "washout", "actuators", "platform", "supervisor", "record"}) {
+  for (const std::string svc : {"flight", "flightgear", "washout", "actuators", "platform",
+                                "supervisor", "record", "station"}) {
     const std::string line = "MOTIONCUE_REQUIRE_SECURITY=1 " + bin("motioncue-" + svc) +
                              " --config " + kSource + "/deploy/etc/" + svc + ".yaml";
     const CommandResult r = run_command(line + " --security " + pki + " --check");
