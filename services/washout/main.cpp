@@ -14,6 +14,7 @@
 //  3. this thread again: publish the parameter status (the effective set the sample thread
 //     handed out, against the accepted targets) on a new target, when rate limiting starts or
 //     ends, and every 0.5 s, samples or not. No DDS write is made under a lock.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -301,29 +302,20 @@ void WashoutNode::on_sample(const msg::AircraftMotion& a) {
 // The display stream: the mean of what the aircraft gave and the washout commanded since the
 // last, at --monitor-rate on the stream's own time.
 void WashoutNode::monitor(const msg::AircraftMotion& a) {
+  // What is averaged, and where each mean goes: the same order on both sides.
+  const std::array<const std::array<double, 3>*, 6> in{&a.specific_force(),  &a.body_rate(),
+                                                       &pose_.pilot_force(), &pose_.body_rate(),
+                                                       &pose_.position(),    &pose_.attitude()};
+  const std::array<std::array<double, 3>*, 6> out{
+      &monitor_.aircraft_force(), &monitor_.aircraft_rate(), &monitor_.pilot_force(),
+      &monitor_.body_rate(),      &monitor_.position(),      &monitor_.attitude()};
   std::array<double, 18> v{};
-  const auto put = [&v](std::size_t at, const std::array<double, 3>& x) {
-    for (std::size_t i = 0; i < 3; ++i) v[at + i] = x[i];
-  };
-  put(0, a.specific_force());
-  put(3, a.body_rate());
-  put(6, pose_.pilot_force());
-  put(9, pose_.body_rate());
-  put(12, pose_.position());
-  put(15, pose_.attitude());
+  for (std::size_t k = 0; k < in.size(); ++k) std::copy_n(in[k]->begin(), 3, v.begin() + 3 * k);
   monitor_mean_.add(v);
   if (!monitor_due_.due(stage_.time())) return;
   monitor_.samples(monitor_mean_.count());
   v = monitor_mean_.take();
-  const auto get = [&v](std::size_t at, std::array<double, 3>& x) {
-    for (std::size_t i = 0; i < 3; ++i) x[i] = v[at + i];
-  };
-  get(0, monitor_.aircraft_force());
-  get(3, monitor_.aircraft_rate());
-  get(6, monitor_.pilot_force());
-  get(9, monitor_.body_rate());
-  get(12, monitor_.position());
-  get(15, monitor_.attitude());
+  for (std::size_t k = 0; k < out.size(); ++k) std::copy_n(v.begin() + 3 * k, 3, out[k]->begin());
   monitor_.header() = pose_.header();
   monitor_out_.write(monitor_);
 }

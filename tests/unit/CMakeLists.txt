@@ -3,7 +3,7 @@ motioncue_test(test_washout
           washout/test_adaptation.cpp washout/test_gradient.cpp washout/test_washback.cpp
           washout/test_param_limiter.cpp washout/test_schema.cpp washout/test_integration.cpp
           washout/test_tilt_accel.cpp washout/test_golden.cpp washout/test_reference.cpp
-          washout/test_schema_gen.cpp washout/test_limited.cpp
+          washout/test_schema_gen.cpp washout/test_limited.cpp washout/test_boxcar.cpp
           ${CMAKE_SOURCE_DIR}/tests/support/reference_washout.cpp
   LIBS motioncue_washout motioncue_config motioncue_offline)
 target_compile_definitions(test_washout PRIVATE MOTIONCUE_SCHEMA_GEN="$<TARGET_FILE:motioncue-schema-gen>")
