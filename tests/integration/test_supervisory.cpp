@@ -175,6 +175,23 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
+// The status bar's draws in a raw capture of the console's output: each one's text (from the
+// line's clearing to the cursor's restore) and whether it rang the bell.
+struct BarDraw {
+  std::string text;
+  bool bell = false;
+};
+std::vector<BarDraw> bar_draws(const std::string& raw) {
+  std::vector<BarDraw> out;
+  const std::string start = "\033[1;1H\033[2K", end = "\0338";
+  for (std::size_t at = raw.find(start); at != std::string::npos; at = raw.find(start, at + 1)) {
+    const std::size_t from = at + start.size(), to = raw.find(end, from);
+    if (to == std::string::npos) break;  // cut off by the capture's end
+    out.push_back({raw.substr(from, to - from), raw.compare(to + end.size(), 1, "\a") == 0});
+  }
+  return out;
+}
+
 // Lines of `text` (a capture), without trailing spaces.
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
@@ -203,9 +220,14 @@ TEST(Console, TheStatusBarFitsEveryTerminalAndNothingElseIsOverwritten) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the first draws are done
     t.pipe_to(raw);
     std::this_thread::sleep_for(std::chrono::seconds(2));
-    const std::string idle = read_text(raw);
-    EXPECT_EQ(idle.find("\033[1;1H"), std::string::npos)
-        << "the bar was redrawn while nothing changed: " << idle.size() << " bytes";
+    // A redraw is due to a change (under load a source may fall silent for 2 s and show its
+    // age) or to a bell; one that repeats the bar drawn before it, without a bell, is a defect.
+    const std::vector<BarDraw> draws = bar_draws(read_text(raw));
+    std::size_t repeats = 0;
+    for (std::size_t i = 1; i < draws.size(); ++i)
+      repeats += !draws[i].bell && draws[i].text == draws[i - 1].text;
+    EXPECT_EQ(repeats, 0u) << "the bar was redrawn while nothing changed (" << draws.size()
+                           << " draws in 2 s), as: " << (draws.empty() ? "" : draws.back().text);
     const std::string bar = t.first_line();
     EXPECT_LE(bar.size(), static_cast<std::size_t>(cols)) << bar;
     EXPECT_EQ(bar.rfind(" MOTION ENGAGED", 0), 0u) << bar;
