@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -101,43 +102,64 @@ struct Watch {
   bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> cmd;
 };
 
+// The base's largest excursion over the flight, in any actuator (m).
+double moved(Watch& w) {
+  std::lock_guard<std::mutex> lk(w.mu);
+  double m = 0;
+  for (int i = 0; i < 6; ++i) m = std::max(m, w.hi[i] - w.lo[i]);
+  return m;
+}
+
+// The flight is a timed run: one that faulted the base while the machine itself stalled past
+// the base's watchdog (MachineStallWatch) is flown again, as the load tests' runs are (seen
+// once at a ctest -j2 run's start, beside fgfs loading: 'servo loop stalled', 60 overruns).
 TEST(FlightGear, ARecordedFlightDrivesTheChainAndAStallSettlesTheBase) {
   constexpr int kDomain = 76;
   const std::string port = std::to_string(6000 + 10 * kDomain);
-  Suite s(kDomain, "fg_replay");
-  Watch w(kDomain);
-  s.start_ready("supervisor", {"--params", washout_config("AW4G")});
-  s.start_ready("platform", {"--engage"});
-  s.start_ready("actuators", {});
-  s.start_ready("washout", {"--params", washout_config("AW4G")});
-  Child& bridge = s.start_ready("flightgear", {"--listen", "127.0.0.1:" + port});
-  ASSERT_TRUE(w.wait_mode(msg::PlatformMode::ENGAGED, std::chrono::seconds(40)))
-      << "the base did not engage on the bridge's rest cues";
-  // 4 s of FlightGear loading (sim time standing), then flight; a 3 s stall 12 s in.
-  const CommandResult r =
-      run_command("python3 " + replay_tool() + " " + recording() + " 127.0.0.1:" + port +
-                  " --seconds 20 --stall-at 12 --stall-for 3");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(w.live_seen) << bridge.output();
-  EXPECT_TRUE(w.stalls_seen) << bridge.output();
-  EXPECT_TRUE(w.rest_in_stall) << "the cues did not reach rest in the stall";
-  EXPECT_TRUE(w.engaged_in_stall) << "the base did not stay engaged through the stall";
-  EXPECT_TRUE(w.moving_after_stall) << "the flight did not come back after the stall";
-  EXPECT_FALSE(w.non_finite);
-  EXPECT_GT(w.motions.load(), 8000u) << "the bridge publishes at the loop rate";
+  std::unique_ptr<Watch> w;
+  std::string bridge_log;
+  bool parked = false;
+  const auto stall = run_unless_machine_stalled([&](int run) {
+    Suite s(kDomain, "fg_replay" + std::to_string(run));
+    w = std::make_unique<Watch>(kDomain);
+    s.start_ready("supervisor", {"--params", washout_config("AW4G")});
+    s.start_ready("platform", {"--engage"});
+    s.start_ready("actuators", {});
+    s.start_ready("washout", {"--params", washout_config("AW4G")});
+    Child& bridge = s.start_ready("flightgear", {"--listen", "127.0.0.1:" + port});
+    if (!w->wait_mode(msg::PlatformMode::ENGAGED, std::chrono::seconds(40))) {
+      ADD_FAILURE() << "the base did not engage on the bridge's rest cues";
+      return true;
+    }
+    // 4 s of FlightGear loading (sim time standing), then flight; a 3 s stall 12 s in.
+    const CommandResult r =
+        run_command("python3 " + replay_tool() + " " + recording() + " 127.0.0.1:" + port +
+                    " --seconds 20 --stall-at 12 --stall-for 3");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    w->park();
+    parked = w->wait_mode(msg::PlatformMode::PARKED, std::chrono::seconds(20));
+    bridge.stop();
+    bridge_log = bridge.output();
+    std::lock_guard<std::mutex> lk(w->mu);
+    return w->faults == 0;
+  });
+  std::printf("the machine itself at most %lld ms late\n", static_cast<long long>(stall.count()));
+  EXPECT_TRUE(w->live_seen) << bridge_log;
+  EXPECT_TRUE(w->stalls_seen) << bridge_log;
+  EXPECT_TRUE(w->rest_in_stall) << "the cues did not reach rest in the stall";
+  EXPECT_TRUE(w->engaged_in_stall) << "the base did not stay engaged through the stall";
+  EXPECT_TRUE(w->moving_after_stall) << "the flight did not come back after the stall";
+  EXPECT_FALSE(w->non_finite);
+  EXPECT_GT(w->motions.load(), 8000u) << "the bridge publishes at the loop rate";
   {
-    std::lock_guard<std::mutex> lk(w.mu);
-    EXPECT_EQ(w.faults, 0u);
-    EXPECT_EQ(w.clips, 0u) << "the base left its stroke";
-    double moved = 0;
-    for (int i = 0; i < 6; ++i) moved = std::max(moved, w.hi[i] - w.lo[i]);
-    EXPECT_GT(moved, 0.005) << "the base did not follow FlightGear's motion";
+    std::lock_guard<std::mutex> lk(w->mu);
+    EXPECT_EQ(w->faults, 0u);
+    EXPECT_EQ(w->clips, 0u) << "the base left its stroke";
   }
-  w.park();
-  EXPECT_TRUE(w.wait_mode(msg::PlatformMode::PARKED, std::chrono::seconds(20)));
-  bridge.stop();
-  EXPECT_NE(bridge.output().find("datagrams taken "), std::string::npos) << bridge.output();
-  EXPECT_NE(bridge.output().find("refused 0 "), std::string::npos) << bridge.output();
+  EXPECT_GT(moved(*w), 0.005) << "the base did not follow FlightGear's motion";
+  EXPECT_TRUE(parked);
+  EXPECT_NE(bridge_log.find("datagrams taken "), std::string::npos) << bridge_log;
+  EXPECT_NE(bridge_log.find("refused 0 "), std::string::npos) << bridge_log;
 }
 
 // Bad datagrams at the bridge (every size, random bytes, a wrong version): each refused and
