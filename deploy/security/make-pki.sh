@@ -51,6 +51,7 @@ t=motioncue
 # Topics, as the services name them (common/dds/include/motioncue/dds/participant.hpp).
 aircraft=$t/aircraft_motion phase=$t/flight_phase flightcmd=$t/flight_command
 pose=$t/platform_pose actuator=$t/actuator_command state=$t/platform_state
+pstate=$t/platform_status  # the state at 25 Hz and on every change: what instructors follow
 targets=$t/param_targets pstatus=$t/param_status motion=$t/motion_command
 request=$t/param_request supstatus=$t/supervisor_status
 cuemon=$t/cue_monitor basemon=$t/base_monitor  # the display streams (idl/Monitor.idl)
@@ -65,7 +66,7 @@ pub[washout]="$pose $pstatus $cuemon"
 sub[washout]="$aircraft $targets"
 pub[actuators]="$actuator"
 sub[actuators]="$pose"
-pub[platform]="$state $basemon"
+pub[platform]="$state $pstate $basemon"
 sub[platform]="$actuator $motion"
 pub[supervisor]="$targets $supstatus"
 sub[supervisor]="$request $phase"

@@ -17,6 +17,10 @@
 //     change of mode, with the commands taken since the previous state (each one's latency
 //     stays visible). A DDS write is the dearest thing the loop does: a state a tick cost 2 to
 //     3% of a core more than this, one per command 1.5% more.
+//     The same state also goes out on motioncue/platform_status at --status-rate (25 Hz) and
+//     with every state sent at once: the copy the instructor's tools follow, its answers and
+//     mode without the loop-rate stream (each receipt is a thread wakeup: following 250 a
+//     second cost the browser station about 1% of a core).
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -95,18 +99,21 @@ class StopInput {
 
 // What the platform loads before its participant (and --check validates).
 struct Config {
-  double rate, state_rate, monitor_rate;
+  double rate, state_rate, status_rate, monitor_rate;
   platform::Geometry geometry;
   config::DriverConfig driver;  // the geometry file's section, overridden by the options
 };
 Config load(const cli::Args& args) {
   Config c{args.get_double("--rate"),
            args.get_double("--state-rate"),
+           args.get_double("--status-rate"),
            args.get_double("--monitor-rate"),
            {},
            {}};
   if (c.monitor_rate > c.state_rate)
     args.fail("--monitor-rate", "must be at most --state-rate (the states are its samples)");
+  if (c.status_rate > c.state_rate)
+    args.fail("--status-rate", "must be at most --state-rate (the states are its samples)");
   if (!(c.state_rate >= c.rate / 8 && c.state_rate <= c.rate))  // at most 8 taken per state
     args.fail("--state-rate", "must be in [--rate / 8, --rate] Hz");
   c.geometry = config::load_geometry(args.get("--geometry"));
@@ -208,12 +215,12 @@ class PlatformNode {
                          const eprosima::fastdds::dds::SampleInfo& info);
   // The tick, in order.
   std::int64_t wait_for_tick();
-  bool apply_local_stop();                                  // 0
-  bool apply_motion_commands();                             // 1
-  void take_actuator_command();                             // 2
-  const platform::BaseStatus& step_base(std::int64_t now);  // 3
-  void publish_state(const platform::BaseStatus& bs);       // 4
-  void monitor();                                           // 4b: the display stream
+  bool apply_local_stop();                                           // 0
+  bool apply_motion_commands();                                      // 1
+  void take_actuator_command();                                      // 2
+  const platform::BaseStatus& step_base(std::int64_t now);           // 3
+  void publish_state(const platform::BaseStatus& bs, bool at_once);  // 4
+  void monitor();                                                    // 4b: the display stream
   void say_driver();  // a change of the base's own state (a driver with a sequence)
   // A line for the log thread, formatted into a fixed buffer (no allocation: the servo loop
   // says it). Formats are checked at compile time (FMT_STRING); a longer line is cut.
@@ -230,7 +237,7 @@ class PlatformNode {
   const Config cfg_;
   const double dt_;
   const std::int64_t period_ns_;
-  const unsigned long long state_ticks_;
+  const unsigned long long state_ticks_, status_ticks_;
   Driver driver_;
   stages::PlatformServo servo_;
   service::Handoff<Arrived> cmd_box_{1};
@@ -244,7 +251,7 @@ class PlatformNode {
   std::unique_ptr<StopInput> stop_input_;
   service::RealtimeStart realtime_;
   bus::Participant part_;
-  bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out_;
+  bus::Writer<msg::PlatformState, msg::PlatformStatePubSubType> state_out_, status_out_;
   bus::Writer<msg::BaseMonitor, msg::BaseMonitorPubSubType> monitor_out_;
   // The loop's own state.
   platform::HeadCueEstimator head_cues_;
@@ -254,7 +261,8 @@ class PlatformNode {
   Arrived in_;
   std::vector<Motion> mcs_;
   msg::PlatformState st_;
-  unsigned long long seq_ = 0, received_ = 0, overruns_ = 0, last_state_tick_ = 0;
+  unsigned long long seq_ = 0, received_ = 0, overruns_ = 0, last_state_tick_ = 0,
+                     last_status_tick_ = 0;
   std::uint32_t unseen_mask_ = 0;
   std::tuple<platform::MoogDriver::Phase, platform::moog::State, std::uint32_t, bool> said_driver_{
       platform::MoogDriver::Phase::kComms, platform::moog::State::kPowerUp, 0, true};
@@ -271,12 +279,14 @@ PlatformNode::PlatformNode(cli::Args& args, const Config& cfg)
       dt_(1.0 / cfg.rate),
       period_ns_(static_cast<std::int64_t>(1e9 / cfg.rate)),
       state_ticks_(static_cast<unsigned long long>(std::lround(cfg.rate / cfg.state_rate))),
+      status_ticks_(static_cast<unsigned long long>(std::lround(cfg.rate / cfg.status_rate))),
       driver_(make_driver(cfg_)),
       servo_(cfg_.geometry, *driver_.driver),
       arbiter_(static_cast<std::int64_t>(cfg_.geometry.command_timeout * 1e9)),
       realtime_(args, kName),  // before the participant
       part_(service::participant_options(args, kName)),
       state_out_(part_, bus::topic::kPlatformState, part_.stream_profile()),
+      status_out_(part_, bus::topic::kPlatformStatus, part_.stream_profile()),
       monitor_out_(part_, bus::topic::kBaseMonitor, "stream_be"),
       head_cues_(cfg_.geometry.pilot_head),
       monitor_due_(cfg_.monitor_rate > 0 ? cfg_.monitor_rate : 1),
@@ -354,9 +364,9 @@ void PlatformNode::run() {
     const bool answered = apply_motion_commands();    // 1
     take_actuator_command();                          // 2
     const platform::BaseStatus& bs = step_base(now);  // 3
-    if (answered || servo_.mode_changed() || stopped_locally ||
-        servo_.tick() - last_state_tick_ >= state_ticks_)
-      publish_state(bs);  // 4
+    const bool at_once = answered || servo_.mode_changed() || stopped_locally;
+    if (at_once || servo_.tick() - last_state_tick_ >= state_ticks_)
+      publish_state(bs, at_once);  // 4
   }
 }
 
@@ -442,7 +452,7 @@ void PlatformNode::say_driver() {
       platform::phase_name(m.phase()));
 }
 
-void PlatformNode::publish_state(const platform::BaseStatus& bs) {
+void PlatformNode::publish_state(const platform::BaseStatus& bs, bool at_once) {
   last_state_tick_ = servo_.tick();
   service::fill_state(st_, bs, servo_.base().achieved_pose());
   st_.overruns(overruns_);
@@ -461,6 +471,10 @@ void PlatformNode::publish_state(const platform::BaseStatus& bs) {
   st_.header().origin_stamp_ns(in_.cmd.header().origin_stamp_ns());
   st_.header().stamp_ns(runtime::monotonic_ns());
   state_out_.write(st_);
+  if (at_once || servo_.tick() - last_status_tick_ >= status_ticks_) {
+    last_status_tick_ = servo_.tick();
+    status_out_.write(st_);
+  }
   if (cfg_.monitor_rate > 0) monitor();
   st_.taken_count(0);
   servo_.clear_gap();
@@ -517,7 +531,7 @@ void PlatformNode::park_before_exit() {
     servo_.begin_tick();
     const platform::BaseStatus& bs = step_base(now);
     if (servo_.mode_changed() || servo_.tick() - last_state_tick_ >= state_ticks_)
-      publish_state(bs);
+      publish_state(bs, servo_.mode_changed());
   }
   std::printf("%s: base %s at exit\n", kName, parked() ? "parked" : "NOT parked (gave up)");
   if (driver_.tmpl) driver_.tmpl->finish();  // the stop string, parked or not
@@ -588,6 +602,11 @@ int main(int argc, char** argv) {
             .option("--state-rate", "HZ",
                     "platform state rate (also at once on a motion command or a mode change)",
                     "250")
+            .option("--status-rate", "HZ",
+                    "the instructors' copy of the state (motioncue/platform_status; also at once "
+                    "on a motion command or a mode change)",
+                    "25")
+            .range("--status-rate", 1, 1000, "Hz")
             .option("--monitor-rate", "HZ",
                     "the display stream's rate (motioncue/base_monitor; 0: none)", "30")
             .range("--monitor-rate", 0, 100, "Hz")

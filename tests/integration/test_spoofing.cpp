@@ -31,14 +31,15 @@ std::string console(int domain, const std::string& words) {
 }
 
 // A foreign participant: reads every motion command and at once writes a PlatformState that
-// answers it, accepted, with the emergency stop latched and the base settling, as the real
-// platform would if it had carried it out. Optionally it also writes such states on its own,
-// at 250 Hz, ENGAGED, its tick restarting at 1.
+// answers it (on motioncue/platform_status, the copy of the state the instructor's tools follow),
+// accepted, with the emergency stop latched and the base settling, as the real platform would if it
+// had carried it out. Optionally it also writes such states on its own, at 250 Hz, ENGAGED, its
+// tick restarting at 1.
 class Spoofer {
  public:
   Spoofer(int domain, bool continuous)
       : part_(test_participant(domain, "spoofer")),
-        out_(part_, bus::topic::kPlatformState, part_.stream_profile()),
+        out_(part_, bus::topic::kPlatformStatus, part_.stream_profile()),
         extra_(part_, bus::topic::kMotionCommand, "command"),
         in_(part_, bus::topic::kMotionCommand, "command",
             [this](const msg::MotionCommand& c) { answer(c); }) {

@@ -1,9 +1,11 @@
 // Multi-process tests of the distributed suite on loopback UDP. Each test has its own domain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <thread>
+#include <unordered_set>
 
 #include "AircraftMotionPubSubTypes.h"
 #include "ControlPubSubTypes.h"
@@ -363,6 +365,87 @@ TEST(Suite, AnUnknownMotionCommandKindIsRefused) {
       "command kind 99",
       std::chrono::seconds(5)))
       << platform.output();
+}
+
+// The platform's status (what the instructor's tools follow) is its state at 25 Hz, and at once
+// with every state that answers a command or changes the mode: each status is a state of the
+// stream, tick for tick; no two are more than 40 servo ticks (1 kHz / 25 Hz) apart; and every
+// state that shows a new answer or a new mode went out as a status too, so that no answer waits
+// for the slower copy. Reliable streams: the test sees every sample of both.
+TEST(Suite, ThePlatformStatusIsItsStateAt25HzAndAtOnceOnEveryAnswerAndMode) {
+  struct Seen {
+    unsigned long long tick, ack;
+    msg::PlatformMode mode;
+    bool operator==(const Seen& o) const {
+      return tick == o.tick && ack == o.ack && mode == o.mode;
+    }
+  };
+  std::mutex m;
+  std::vector<Seen> states, statuses;
+  const auto keep = [&](std::vector<Seen>& into) {
+    return [&m, &into](const msg::PlatformState& x) {
+      std::lock_guard<std::mutex> lk(m);
+      into.push_back({x.tick(), x.ack().id(), x.mode()});
+    };
+  };
+  const auto count = [&](const std::vector<Seen>& v) {
+    std::lock_guard<std::mutex> lk(m);
+    return v.size();
+  };
+  Suite s(91, "platform_status");
+  bus::ParticipantOptions o = test_participant(91, "status-watch");
+  o.reliable_streams = true;
+  bus::Participant part(o);
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> state_in(
+      part, bus::topic::kPlatformState, part.stream_profile(), keep(states));
+  bus::Reader<msg::PlatformState, msg::PlatformStatePubSubType> status_in(
+      part, bus::topic::kPlatformStatus, part.stream_profile(), keep(statuses));
+  bus::Writer<msg::MotionCommand, msg::MotionCommandPubSubType> cmd(
+      part, bus::topic::kMotionCommand, "command");
+  s.start_ready("platform", {"--streams", "reliable"});
+  ASSERT_TRUE(eventually([&] { return count(statuses) >= 10 && cmd.matched() >= 1; }));
+  const auto mode_now = [&] {
+    std::lock_guard<std::mutex> lk(m);
+    return statuses.back().mode;
+  };
+  msg::MotionCommand c;
+  c.source("test");
+  c.id(1), c.kind(msg::MotionCommandKind::ENGAGE), cmd.write(c);
+  ASSERT_TRUE(eventually([&] { return mode_now() == msg::PlatformMode::ENGAGED; },
+                         std::chrono::seconds(30)));
+  c.id(2), c.kind(msg::MotionCommandKind::PARK), cmd.write(c);
+  ASSERT_TRUE(eventually([&] { return mode_now() == msg::PlatformMode::PARKED; },
+                         std::chrono::seconds(30)));
+  const std::size_t parked_at = count(statuses);
+  ASSERT_TRUE(eventually([&] { return count(statuses) >= parked_at + 10; }));
+  state_in.stop(), status_in.stop();
+
+  const std::unordered_set<unsigned long long> status_ticks = [&] {
+    std::unordered_set<unsigned long long> t;
+    for (const Seen& x : statuses) t.insert(x.tick);
+    return t;
+  }();
+  std::size_t same = 0, changes = 0, sent_at_once = 0;
+  for (const Seen& x : statuses) same += std::find(states.begin(), states.end(), x) != states.end();
+  for (std::size_t i = 1; i < states.size(); ++i) {
+    const Seen& x = states[i];
+    if (x.tick < statuses.front().tick || x.tick > statuses.back().tick) continue;
+    if (x.ack == states[i - 1].ack && x.mode == states[i - 1].mode) continue;
+    ++changes;
+    sent_at_once += status_ticks.count(x.tick);
+  }
+  unsigned long long widest = 0;
+  for (std::size_t i = 1; i < statuses.size(); ++i)
+    widest = std::max(widest, statuses[i].tick - statuses[i - 1].tick);
+  std::printf("%zu states, %zu statuses (%zu of them states), %zu answers and modes, %zu at once\n",
+              states.size(), statuses.size(), same, changes, sent_at_once);
+  EXPECT_EQ(same, statuses.size()) << "a status that is no state of the stream";
+  // Engage's answer with ENGAGING, ENGAGED, park's answer with SETTLING, PARKED.
+  EXPECT_GE(changes, 4u) << "two answers and two modes at least";
+  EXPECT_EQ(sent_at_once, changes) << "an answer or a mode that waited for the status's period";
+  EXPECT_LE(widest, 40u) << "statuses further apart than 1 kHz / 25 Hz";
+  const unsigned long long span = statuses.back().tick - statuses.front().tick;
+  EXPECT_LE(statuses.size(), span / 40 + changes + 1) << "more statuses than 25 Hz and changes";
 }
 
 // A restarted flight model starts its sample time at 0 again, with a new epoch: every stage

@@ -43,6 +43,9 @@ inline constexpr const char* kFlightCommand = "motioncue/flight_command";
 inline constexpr const char* kPlatformPose = "motioncue/platform_pose";
 inline constexpr const char* kActuatorCommand = "motioncue/actuator_command";
 inline constexpr const char* kPlatformState = "motioncue/platform_state";
+// The same state at 25 Hz and on every change the platform sends at once (an answer, a mode):
+// what the instructor's tools follow.
+inline constexpr const char* kPlatformStatus = "motioncue/platform_status";
 inline constexpr const char* kParamTargets = "motioncue/param_targets";
 inline constexpr const char* kParamStatus = "motioncue/param_status";
 inline constexpr const char* kMotionCommand = "motioncue/motion_command";

@@ -102,7 +102,7 @@ class InstructorLink {
                         view_.supervisor_writer = supervisor_.follower.followed();
                       });
                     }),
-        platform_(part_, bus::topic::kPlatformState, part_.stream_profile(), "platform",
+        platform_(part_, bus::topic::kPlatformStatus, part_.stream_profile(), "platform",
                   "PlatformState",
                   [this](const msg::PlatformState& t, const SampleInfo& i) {
                     arrive(platform_, t, i, [&] {
